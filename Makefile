@@ -1,0 +1,69 @@
+# dustgas: `make` builds bin/dustgas; `make test` installs what is missing, builds and runs the
+# tests (also under AddressSanitizer/UBSan); `make sweep` runs every manifest in sweeps/;
+# `make bench` writes bench/*.tsv. BUILD selects the build folder (default build/).
+BUILD    ?= build
+CC       ?= gcc
+SAN      ?=
+VERSION  := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
+PKGS     := gsl hdf5 inih
+PKGCFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKGLIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+CFLAGS   ?= -O2 -march=x86-64-v2 -g
+CFLAGS   += -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic -fopenmp $(SAN) $(PKGCFLAGS)
+LDLIBS   += $(PKGLIBS) -lm
+LDFLAGS  += -fopenmp $(SAN)
+
+SRC      := $(filter-out src/main.c,$(wildcard src/*.c))
+OBJ      := $(SRC:src/%.c=$(BUILD)/obj/%.o)
+TESTSRC  := $(wildcard tests/test_*.c)
+TESTBIN  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%)
+BENCHSRC := $(wildcard bench/bench_*.c)
+BENCHBIN := $(BENCHSRC:bench/%.c=$(BUILD)/bench/%)
+
+.PHONY: all deps test test-build check-long bench sweep clean
+all: bin/dustgas
+
+$(BUILD)/obj/%.o: src/%.c src/*.h | $(BUILD)/obj
+	$(CC) $(CFLAGS) -c $< -o $@
+$(BUILD)/obj/version.o: src/version.c .FORCE | $(BUILD)/obj
+	$(CC) $(CFLAGS) -DDG_VERSION='"$(VERSION)"' -c $< -o $@
+.FORCE:
+$(BUILD)/libdustgas.a: $(OBJ)
+	rm -f $@ && ar rcs $@ $^
+$(BUILD)/dustgas: src/main.c $(BUILD)/libdustgas.a
+	$(CC) $(CFLAGS) $< $(BUILD)/libdustgas.a $(LDFLAGS) $(LDLIBS) -o $@
+bin/dustgas: $(BUILD)/dustgas
+	@mkdir -p bin && cp $< $@
+$(BUILD)/tests/%: tests/%.c tests/check.h $(BUILD)/libdustgas.a | $(BUILD)/tests
+	$(CC) $(CFLAGS) -Isrc $< $(BUILD)/libdustgas.a $(LDFLAGS) $(LDLIBS) -o $@
+$(BUILD)/bench/%: bench/%.c $(BUILD)/libdustgas.a | $(BUILD)/bench
+	$(CC) $(CFLAGS) -Isrc $< $(BUILD)/libdustgas.a $(LDFLAGS) $(LDLIBS) -o $@
+$(BUILD)/obj $(BUILD)/tests $(BUILD)/bench:
+	mkdir -p $@
+
+deps:
+	@scripts/deps.sh
+
+test-build: $(BUILD)/dustgas $(TESTBIN)
+
+# The default suite: every test program and CLI script on the optimised build, then the
+# parser and solver tests again under AddressSanitizer + UBSan (build/asan).
+test: deps
+	@$(MAKE) -s bin/dustgas test-build
+	@$(MAKE) -s BUILD=build/asan SAN='-fsanitize=address,undefined -fno-omit-frame-pointer' test-build
+	@tests/run.sh build build/asan
+
+check-long: deps
+	@$(MAKE) -s bin/dustgas test-build
+	@DG_LONG=1 tests/run.sh build
+
+bench: deps
+	@$(MAKE) -s bin/dustgas $(BENCHBIN)
+	@bench/run.sh build
+
+sweep: deps
+	@$(MAKE) -s bin/dustgas
+	@sweeps/run.sh
+
+clean:
+	rm -rf build bin

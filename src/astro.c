@@ -1,0 +1,310 @@
+/* astro.c: the SI estimator (paper Sec. IV): T_1, W_ad, bounce/stick, sigma_c, tau.
+ *
+ * Inside, every temperature is an energy k_B T in J and every quantity SI. For a constant
+ * restitution coefficient the monomer cooling coefficient at equipartition is summed here,
+ *   xi_01 = sum_i (8/3) sqrt(2 pi) n_i sigma_1i^2 (1 + eps) sqrt(m_i / (m_1 (m_i + m_1)))
+ *           (1 - (1 + eps)/2),                                   (xi_0k after Eq. EqT1)
+ * b = 2 gamma_01/xi_01 and B = x^2 with x the root of the cubic, Eq. x (dg_cubic_root). For
+ * viscoelastic grains b depends on T_1; the library's EqT1 solver runs on a dg_mixture filled
+ * in SI, with A kappa_11^(2/5) in SI from the material (NOTES.md 1.2).
+ */
+#include "astro.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_const_mksa.h>
+#include <gsl/gsl_const_num.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+double dg_astro_wad(double chi, double Y, double nu, double sigma_a, double sigma_b) {
+  double Ra = 0.5 * sigma_a, Rb = 0.5 * sigma_b;
+  double R = Ra * Rb / (Ra + Rb);
+  double D = 1.5 * (1.0 - nu * nu) / Y;
+  double p5 = M_PI * M_PI * M_PI * M_PI * M_PI;
+  /* Eq. Wad: W_ad = q0 (pi^5 chi^5 R_eff^4 D^2)^(1/3) */
+  return DG_ASTRO_Q0 * cbrt(p5 * pow(chi, 5) * pow(R, 4) * D * D);
+}
+
+double dg_astro_gamma0(int drag, double n_g, double m_g, double sigma, double m) {
+  /* Sec. II: gamma_0k = (4/3) n_g sigma_k^2 sqrt(2 pi m_g)/m_k. Read as a velocity damping
+   * rate it is twice the Epstein rate for specular reflection and 2/(1 + pi/8) times the
+   * diffuse one (NOTES.md 1.9). */
+  double g = (4.0 / 3.0) * n_g * sigma * sigma * sqrt(2.0 * M_PI * m_g) / m;
+  if (drag == DG_DRAG_EPSTEIN_SPECULAR) return 0.5 * g;
+  if (drag == DG_DRAG_EPSTEIN_DIFFUSE) return 0.5 * (1.0 + M_PI / 8.0) * g;
+  return g;
+}
+
+void dg_astro_mmsn(double r_AU, double mu, double *T_K, double *n_m3, double *H_m) {
+  const double kB = GSL_CONST_MKSA_BOLTZMANN, mp = GSL_CONST_MKSA_MASS_PROTON;
+  const double GM = GSL_CONST_MKSA_GRAVITATIONAL_CONSTANT * GSL_CONST_MKSA_SOLAR_MASS;
+  double T = DG_ASTRO_MMSN_T1AU / sqrt(r_AU);
+  double Sigma = DG_ASTRO_MMSN_SIGMA1AU * pow(r_AU, -1.5);
+  double r = r_AU * GSL_CONST_MKSA_ASTRONOMICAL_UNIT;
+  double cs = sqrt(kB * T / (mu * mp));
+  double Omega = sqrt(GM / (r * r * r));
+  double H = cs / Omega;
+  *T_K = T;
+  *H_m = H;
+  *n_m3 = Sigma / (sqrt(2.0 * M_PI) * H * mu * mp);
+}
+
+int dg_astro_require(const struct dg_scene *s) {
+  int st;
+  if (s->disk.model == DG_DISK_FIXED) {
+    if ((st = dg_scene_require(s, "disk.T_g_K"))) return st;
+    if ((st = dg_scene_require(s, "disk.n_g_m3"))) return st;
+  }
+  if ((st = dg_scene_require(s, "disk.sigma_m"))) return st;
+  if (s->collisions.model == DG_EPS_CONSTANT) return dg_scene_require(s, "collisions.epsilon");
+  if (!(s->material.A_s > 0))
+    return dg_error_set(DG_EINPUT, "%s: viscoelastic collisions need A > 0 [s]",
+                        dg_scene_where(s, "material.A_s"));
+  return DG_OK;
+}
+
+/* What does not change when only the grain diameter does. */
+struct astro_ctx {
+  const struct dg_scene *s;
+  int K;
+  double *w;                 /* n_k/n_1, k = 1..K (index k-1) */
+  double sum_wk;             /* sum_k w_k k: mass of the distribution in units of n_1 m_1 */
+  double T_g_K, n_g, m_g, kTg;
+  int visco;
+  struct dg_restitution r;
+  int have_r;
+  struct dg_mixture mx;      /* SI species arrays (visco) */
+};
+
+static void ctx_free(struct astro_ctx *c) {
+  free(c->w);
+  if (c->have_r) dg_restitution_free(&c->r);
+  free(c->mx.n);
+  free(c->mx.m);
+  free(c->mx.sigma);
+  free(c->mx.gamma);
+}
+
+/* The relative size distribution n_k/n_1 of [mixture]. Power and flat laws are written out
+ * here; a list goes through dg_mixture_create (the only place that reads list files). */
+static int ctx_shape(struct astro_ctx *c) {
+  const struct dg_mixture_params *mp = &c->s->mixture;
+  if (mp->distribution == DG_DIST_LIST) {
+    struct dg_scene *tmp = malloc(sizeof *tmp);
+    if (!tmp) return dg_error_set(DG_EFAIL, "estimate: out of memory");
+    *tmp = *c->s;
+    if (!(tmp->gas.T_g > 0)) tmp->gas.T_g = 1.0;
+    struct dg_mixture mx;
+    int st = dg_mixture_create(&mx, tmp);
+    free(tmp);
+    if (st) return st;
+    if (!(mx.n[0] > 0)) {
+      dg_mixture_free(&mx);
+      return dg_error_set(DG_EINPUT, "%s: mixture.list: estimate needs n_1 > 0 (k = 1 row)",
+                          c->s->path);
+    }
+    c->K = mx.K;
+    c->w = malloc((size_t)c->K * sizeof *c->w);
+    if (!c->w) { dg_mixture_free(&mx); return dg_error_set(DG_EFAIL, "estimate: out of memory"); }
+    for (int j = 0; j < c->K; j++) c->w[j] = mx.n[j] / mx.n[0];
+    dg_mixture_free(&mx);
+  } else {
+    c->K = mp->kmax;
+    if (c->K < 1) return dg_error_set(DG_EINPUT, "%s: mixture.kmax: must be >= 1", c->s->path);
+    c->w = malloc((size_t)c->K * sizeof *c->w);
+    if (!c->w) return dg_error_set(DG_EFAIL, "estimate: out of memory");
+    for (int j = 0; j < c->K; j++)
+      c->w[j] = mp->distribution == DG_DIST_FLAT ? 1.0 : pow(j + 1.0, -mp->theta);
+  }
+  c->sum_wk = 0;
+  for (int j = 0; j < c->K; j++) c->sum_wk += c->w[j] * (j + 1.0);
+  return DG_OK;
+}
+
+static int ctx_init(struct astro_ctx *c, const struct dg_scene *s, double *H_m) {
+  memset(c, 0, sizeof *c);
+  c->s = s;
+  const struct dg_disk_params *d = &s->disk;
+  *H_m = NAN;
+  if (d->model == DG_DISK_MMSN) {
+    dg_astro_mmsn(d->r_AU, d->mu, &c->T_g_K, &c->n_g, H_m);
+  } else {
+    c->T_g_K = d->T_g_K;
+    c->n_g = d->n_g_m3;
+  }
+  c->m_g = d->m_g_g_mol * 1e-3 / GSL_CONST_NUM_AVOGADRO;
+  c->kTg = GSL_CONST_MKSA_BOLTZMANN * c->T_g_K;
+  c->visco = s->collisions.model == DG_EPS_VISCOELASTIC;
+  if (c->visco && !(s->material.A_s > 0))
+    return dg_error_set(DG_EINPUT,
+                        "%s: material.A_s: viscoelastic collisions need the viscous constant A > 0 "
+                        "[s]", s->path);
+  int st = ctx_shape(c);
+  if (st) return st;
+  if (c->visco) {
+    st = dg_restitution_create(&c->r, s);
+    if (st) return st;
+    c->have_r = 1;
+    size_t n = (size_t)c->K;
+    c->mx.K = c->K;
+    c->mx.n = malloc(n * sizeof(double));
+    c->mx.m = malloc(n * sizeof(double));
+    c->mx.sigma = malloc(n * sizeof(double));
+    c->mx.gamma = malloc(n * sizeof(double));
+    if (!c->mx.n || !c->mx.m || !c->mx.sigma || !c->mx.gamma)
+      return dg_error_set(DG_EFAIL, "estimate: out of memory");
+  }
+  return DG_OK;
+}
+
+/* Monomer mass and density at diameter sigma. */
+static void grains(const struct astro_ctx *c, double sigma, double *m1, double *n1) {
+  *m1 = M_PI * sigma * sigma * sigma * c->s->material.rho_kg_m3 / 6.0;
+  if (c->s->disk.dust_to_gas_by == DG_D2G_MASS)
+    *n1 = c->s->disk.dust_to_gas * c->n_g * c->m_g / (*m1 * c->sum_wk);
+  else
+    *n1 = c->s->disk.dust_to_gas * c->n_g;
+}
+
+/* Steady T_1 [J] at monomer diameter sigma, with b and B. */
+static int ctx_T1(struct astro_ctx *c, double sigma, double *T1, double *b, double *B) {
+  double m1, n1;
+  grains(c, sigma, &m1, &n1);
+  double g01 = dg_astro_gamma0(c->s->disk.drag, c->n_g, c->m_g, sigma, m1);
+  if (!c->visco) {
+    double eps = c->s->collisions.epsilon, xi01 = 0;
+    for (int j = 0; j < c->K; j++) {
+      double k = j + 1.0, mi = k * m1, si = sigma * cbrt(k), s1i = 0.5 * (sigma + si);
+      xi01 += (8.0 / 3.0) * sqrt(2.0 * M_PI) * n1 * c->w[j] * s1i * s1i * (1.0 + eps) *
+              sqrt(mi / (m1 * (mi + m1))) * (1.0 - 0.5 * (1.0 + eps));
+    }
+    if (!(xi01 > 0)) { /* eps = 1: no cooling, T_1 = T_g exactly */
+      *b = INFINITY;
+      *B = 1.0;
+    } else {
+      *b = 2.0 * g01 / xi01;
+      double x = dg_cubic_root(*b); /* Eq. x */
+      *B = x * x;
+    }
+    *T1 = *B * c->kTg;
+    return DG_OK;
+  }
+  /* Viscoelastic: EqT1 with b = b(T_1), on SI species arrays. */
+  const struct dg_material_params *mt = &c->s->material;
+  for (int j = 0; j < c->K; j++) {
+    double k = j + 1.0;
+    c->mx.n[j] = n1 * c->w[j];
+    c->mx.m[j] = k * m1;
+    c->mx.sigma[j] = sigma * cbrt(k);
+    c->mx.gamma[j] = dg_astro_gamma0(c->s->disk.drag, c->n_g, c->m_g, c->mx.sigma[j],
+                                     c->mx.m[j]) * sqrt(c->kTg);
+  }
+  c->mx.T_g = c->kTg;
+  /* kappa_11 = (3/2)^(3/2) Y sqrt(R_eff)/((1 - nu^2) m_eff), R_eff = sigma/4, m_eff = m1/2
+   * (NOTES.md 1.2); A kappa_11^(2/5) then carries units s^(1/5) m^(-1/5). */
+  double kappa = pow(1.5, 1.5) * mt->Y_Pa * sqrt(0.25 * sigma) / ((1.0 - mt->nu * mt->nu) * 0.5 * m1);
+  double akappa = mt->A_s * pow(kappa, 0.4);
+  int st = dg_steady_single(&c->mx, &c->r, akappa, T1);
+  if (st) return st;
+  *B = *T1 / c->kTg;
+  *b = dg_b_of_T1(&c->mx, &c->r, akappa, *T1);
+  return DG_OK;
+}
+
+int dg_astro_T1(const struct dg_scene *s, double sigma, double *T1, double *b, double *B) {
+  struct astro_ctx c;
+  double H;
+  int st = ctx_init(&c, s, &H);
+  if (!st) st = ctx_T1(&c, sigma, T1, b, B);
+  ctx_free(&c);
+  return st;
+}
+
+/* g(ln sigma) = ln T_1(sigma) - ln W_ad(sigma): positive where grains bounce. */
+struct sc_arg { struct astro_ctx *c; int status; };
+static double sc_f(double lns, void *p) {
+  struct sc_arg *a = p;
+  double sigma = exp(lns), T1, b, B;
+  if (ctx_T1(a->c, sigma, &T1, &b, &B)) { a->status = DG_EFAIL; return NAN; }
+  const struct dg_material_params *mt = &a->c->s->material;
+  return log(T1) - log(dg_astro_wad(mt->chi_J_m2, mt->Y_Pa, mt->nu, sigma, sigma));
+}
+
+/* sigma_c in [lo, hi]: a log grid of 48 cells locates the sign changes of g, Brent's method
+ * refines the first to 1e-12 relative in sigma. */
+static int critical_size(struct astro_ctx *c, double lo, double hi, double *sc, int *status) {
+  enum { NGRID = 48 };
+  struct sc_arg a = {c, 0};
+  double x[NGRID + 1], g[NGRID + 1];
+  int changes = 0, first = -1;
+  for (int i = 0; i <= NGRID; i++) {
+    x[i] = log(lo) + (log(hi) - log(lo)) * i / NGRID;
+    g[i] = sc_f(x[i], &a);
+    if (a.status) return dg_error_set(DG_EFAIL, "estimate: T_1 failed at sigma = %g m", exp(x[i]));
+    if (i > 0 && (g[i - 1] > 0) != (g[i] > 0)) {
+      changes++;
+      if (first < 0) first = i - 1;
+    }
+  }
+  *sc = NAN;
+  if (changes == 0) {
+    *status = g[0] > 0 ? -1 : 1;
+    return DG_OK;
+  }
+  *status = changes > 1 ? 2 : 0;
+  gsl_function F = {sc_f, &a};
+  gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (!s) return dg_error_set(DG_EFAIL, "estimate: out of memory");
+  gsl_root_fsolver_set(s, &F, x[first], x[first + 1]);
+  int st = GSL_CONTINUE;
+  for (int it = 0; it < 200 && st == GSL_CONTINUE; it++) {
+    if (gsl_root_fsolver_iterate(s)) break;
+    st = gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s),
+                                1e-13, 0);
+  }
+  double root = gsl_root_fsolver_root(s);
+  gsl_root_fsolver_free(s);
+  if (st != GSL_SUCCESS || a.status)
+    return dg_error_set(DG_EFAIL, "estimate: critical size did not converge");
+  *sc = exp(root);
+  return DG_OK;
+}
+
+int dg_astro_estimate(const struct dg_scene *s, struct dg_astro_result *r) {
+  struct astro_ctx c;
+  memset(r, 0, sizeof *r);
+  int st = ctx_init(&c, s, &r->H_m);
+  if (st) { ctx_free(&c); return st; }
+  const struct dg_disk_params *d = &s->disk;
+  const struct dg_material_params *mt = &s->material;
+  double sigma = d->sigma_m;
+  r->T_g_K = c.T_g_K;
+  r->n_g_m3 = c.n_g;
+  r->r_AU = d->model == DG_DISK_MMSN ? d->r_AU : NAN;
+  r->m_g_kg = c.m_g;
+  grains(&c, sigma, &r->m1_kg, &r->n1_m3);
+  r->dust_to_gas_number = r->n1_m3 / c.n_g;
+  r->dust_to_gas_mass = r->n1_m3 * r->m1_kg * c.sum_wk / (c.n_g * c.m_g);
+  r->gamma01 = dg_astro_gamma0(d->drag, c.n_g, c.m_g, sigma, r->m1_kg);
+  r->gamma1_s = r->gamma01 * sqrt(c.kTg);
+  st = ctx_T1(&c, sigma, &r->T1_J, &r->b, &r->B);
+  if (st) { ctx_free(&c); return st; }
+  r->xi01 = isfinite(r->b) ? 2.0 * r->gamma01 / r->b : 0.0;
+  r->T1_K = r->T1_J / GSL_CONST_MKSA_BOLTZMANN;
+  r->W_ad_J = dg_astro_wad(mt->chi_J_m2, mt->Y_Pa, mt->nu, sigma, sigma);
+  r->W_ad_over_T1 = r->W_ad_J / r->T1_J;
+  r->bounce = r->T1_J > r->W_ad_J; /* Eq. cond */
+  r->f_stick = -expm1(-r->W_ad_over_T1); /* NOTES.md 4 */
+  r->tau_s = 0.5 / r->gamma1_s;      /* NOTES.md 1.1 */
+  r->W_ad_pair_J = r->f_stick_pair = NAN;
+  if (d->pair_sigma2_m > 0) {
+    r->W_ad_pair_J = dg_astro_wad(mt->chi_J_m2, mt->Y_Pa, mt->nu, sigma, d->pair_sigma2_m);
+    r->f_stick_pair = -expm1(-r->W_ad_pair_J / r->T1_J);
+  }
+  st = critical_size(&c, d->sigma_c_min_m, d->sigma_c_max_m, &r->sigma_c_m, &r->sigma_c_status);
+  ctx_free(&c);
+  return st;
+}

@@ -1,0 +1,78 @@
+/* astro.h: the SI estimator behind `dustgas estimate` (paper Sec. IV).
+ *
+ * For a gas of temperature T_g [K], number density n_g [m^-3] and molecule mass m_g, and dust
+ * grains of diameter sigma_1 [m] (species k = 1..K with sigma_k = sigma_1 k^(1/3), m_k = k m_1,
+ * m_1 = pi sigma_1^3 rho / 6), the estimator gives the steady granular temperature T_1 (Eqs.
+ * x, EqT1), the adhesion work W_ad (Eq. Wad), the bouncing criterion T_1 > W_ad (Eq. cond),
+ * the fraction of collisions that stick, the relaxation time tau = 1/(2 gamma_1) (NOTES.md 1.1)
+ * and the critical diameter sigma_c at which T_1(sigma) = W_ad(sigma).
+ *
+ * Everything is SI with temperatures as energies k_B T [J] inside; constants come from
+ * gsl_const_mksa. The library's cooling rates and steady solvers are unit-agnostic, so the
+ * viscoelastic case calls them on a struct dg_mixture filled in SI.
+ */
+#ifndef DG_ASTRO_H
+#define DG_ASTRO_H
+#include "dustgas.h"
+
+enum dg_drag { DG_DRAG_PAPER, DG_DRAG_EPSTEIN_SPECULAR, DG_DRAG_EPSTEIN_DIFFUSE };
+enum dg_dust_to_gas_by { DG_D2G_NUMBER, DG_D2G_MASS };
+enum dg_disk_model { DG_DISK_FIXED, DG_DISK_MMSN };
+
+#define DG_ASTRO_Q0 0.09          /* pure number of Eq. Wad */
+#define DG_ASTRO_MMSN_T1AU 280.0  /* MMSN midplane temperature at 1 AU [K] */
+#define DG_ASTRO_MMSN_SIGMA1AU 1.7e4 /* MMSN gas surface density at 1 AU [kg m^-2] (1700 g cm^-2) */
+#define DG_ASTRO_YEAR (365.25 * 86400.0) /* Julian year [s] */
+
+/* Everything one estimate computes. Units in the names; "J" temperatures are k_B T. */
+struct dg_astro_result {
+  double T_g_K, n_g_m3;     /* the gas (from the scene, or from the MMSN at r_AU) */
+  double m_g_kg;            /* gas molecule mass */
+  double m1_kg;             /* monomer mass pi sigma^3 rho / 6 */
+  double n1_m3;             /* monomer number density */
+  double dust_to_gas_number;/* n_1/n_g */
+  double dust_to_gas_mass;  /* sum_k n_k m_k / (n_g m_g) */
+  double gamma01;           /* gamma_01 [kg^-1/2 m^-1]: gamma_1 = gamma_01 sqrt(k_B T_g) */
+  double gamma1_s;          /* gamma_1 [s^-1] */
+  double xi01;              /* xi_01 [kg^-1/2 m^-1]: sum_i xi_1i = sqrt(T_1) xi_01 */
+  double b, B;              /* b = 2 gamma_01/xi_01 (at T_1), B = T_1/T_g */
+  double T1_J, T1_K;        /* steady granular temperature of the monomers */
+  double W_ad_J;            /* Eq. Wad for the monomer pair */
+  double W_ad_over_T1;
+  int bounce;               /* T_1 > W_ad (Eq. cond) */
+  double f_stick;           /* 1 - exp(-W_ad/T_1) (NOTES.md 4) */
+  double tau_s;             /* 1/(2 gamma_1) */
+  double W_ad_pair_J;       /* W_ad for (sigma_1, disk.pair_sigma2_m) if asked, else NaN */
+  double f_stick_pair;
+  double sigma_c_m;         /* critical diameter, NaN when none lies in the range */
+  int sigma_c_status;       /* 0 found, -1 all bounce in the range, +1 all stick, 2 several */
+  double H_m, r_AU;         /* MMSN: scale height and radius (NaN for a fixed disk) */
+};
+
+/* Check that a scene has what the estimator needs: disk.T_g_K and disk.n_g_m3 (unless
+ * disk.model = mmsn), disk.sigma_m, collisions.epsilon (constant) or material.A_s > 0
+ * (viscoelastic). DG_EINPUT with "file:line: key: reason" otherwise. */
+int dg_astro_require(const struct dg_scene *s);
+
+/* The whole estimate for a loaded scene. DG_EINPUT with a message for inconsistent input
+ * (e.g. a viscoelastic scene with material.A_s unset), DG_EFAIL when a solver fails. */
+int dg_astro_estimate(const struct dg_scene *s, struct dg_astro_result *r);
+
+/* Eq. Wad: W_ad = q0 (pi^5 chi^5 R_eff^4 D^2)^(1/3), R_eff = R_a R_b/(R_a + R_b) with radii
+ * R = diameter/2, D = (3/2)(1 - nu^2)/Y. Diameters in m, chi in J/m^2, Y in Pa; returns J. */
+double dg_astro_wad(double chi, double Y, double nu, double sigma_a, double sigma_b);
+
+/* gamma_01 [kg^-1/2 m^-1] of a grain of diameter sigma and mass m in a gas of number density
+ * n_g and molecule mass m_g, for drag law `drag` (NOTES.md 1.9): paper (4/3) n_g sigma^2
+ * sqrt(2 pi m_g)/m, Epstein specular half of it, Epstein diffuse (1 + pi/8)/2 of it. */
+double dg_astro_gamma0(int drag, double n_g, double m_g, double sigma, double m);
+
+/* Steady T_1 [J] of grains of monomer diameter `sigma` with everything else from the scene
+ * (the MMSN gas if disk.model = mmsn); b and B returned too. */
+int dg_astro_T1(const struct dg_scene *s, double sigma, double *T1, double *b, double *B);
+
+/* The MMSN midplane at r [AU] (T = 280 K r^-1/2, Sigma_g = 1700 g cm^-2 r^-3/2,
+ * H = c_s/Omega_K, c_s = sqrt(k_B T/(mu m_p)), n = Sigma_g/(sqrt(2 pi) H mu m_p)). */
+void dg_astro_mmsn(double r_AU, double mu, double *T_K, double *n_m3, double *H_m);
+
+#endif

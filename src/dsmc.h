@@ -1,0 +1,148 @@
+/* dsmc.h: Direct Simulation Monte Carlo of a spatially homogeneous size-polydisperse granular
+ * mixture in a molecular gas (paper Sec. III), with three gas thermostats.
+ *
+ * The process simulated. N = sum_k N_k grains in a volume V = N1/n1, N_k = floor(N1 n_k/n1).
+ * A pair (a in species i, b in species k) collides at rate pi sigma_ik^2 |g| / V,
+ * g = v_a - v_b, sigma_ik = (sigma_i + sigma_k)/2, with a collision direction e distributed as
+ * |g.e| on the unit sphere (the Boltzmann collision integral, Eq. II; NOTES.md 2), and the
+ * velocities change by Eq. v1v2. Between collisions every grain feels the gas: the
+ * Ornstein-Uhlenbeck process dv = -gamma_k v dt + sqrt(2 gamma_k T_g/m_k) dW (Eq. eq:Lang with
+ * the noise of NOTES.md 1.6), either exactly (thermostat exact) or in steps of Delta t = the
+ * time of N h collisions (paper: Eq. vthch as printed; gaussian: three normals).
+ *
+ * How it is sampled (the README has the full argument). Uniformisation ("thinning"):
+ * candidates arrive at the constant rate R = sum_{i<=k} Npairs_ik pi sigma_ik^2
+ * (vmax_i + vmax_k) / V, each advancing time by 1/R; a candidate picks the species pair with
+ * probability proportional to its term (alias table), two distinct grains at random, brings
+ * both to the candidate's time (exact thermostat), and is accepted with probability
+ * |g| / (vmax_i + vmax_k); an accepted one draws e from the kernel |g.e| (sampled
+ * directly, so no second rejection on e) and collides. The paper's variant (e uniform,
+ * acceptance |g.e| / (vmax_i + vmax_k), twice the candidates) is kernel = DG_KERNEL_PAPER. The
+ * speed bounds vmax_k are the largest speeds seen; a speed above them raises them (counted).
+ *
+ * Storage: 16 bytes a grain (float velocity, uint32 time stamp), grains sorted by species,
+ * so the species of a grain is implied by its index. */
+#ifndef DG_DSMC_H
+#define DG_DSMC_H
+#include <signal.h>
+#include <stdint.h>
+
+#include "dustgas.h"
+
+/* One grain: velocity and, for the exact thermostat, the time it was last brought up to
+ * date, in ticks of dg_dsmc.tick since dg_dsmc.t_base. */
+struct dg_grain {
+  float v[3];
+  uint32_t tick;
+};
+
+enum dg_dsmc_kernel { DG_KERNEL_SAMPLED, DG_KERNEL_PAPER };
+
+/* Switches the tests need beyond the scene (defaults: all zero). */
+struct dg_dsmc_opts {
+  int no_collisions;  /* 1: thermostat only */
+  int no_gas;         /* 1: no thermostat (homogeneous cooling) */
+  int kernel;         /* DG_KERNEL_SAMPLED (default) or DG_KERNEL_PAPER */
+  int pair_counts;    /* 1: count collisions by species pair (K^2 counters a thread) */
+  int batch;          /* candidates a thread takes per batch (0: 2048) */
+};
+
+/* Counters of a run (cumulative, restored by a restart). */
+struct dg_dsmc_stats {
+  uint64_t candidates;   /* candidate pairs drawn */
+  uint64_t collisions;   /* accepted collisions */
+  uint64_t raises;       /* grains found faster than their species' bound (bound raised) */
+  uint64_t overshoots;   /* candidates whose acceptance ratio exceeded 1 (a biased step) */
+  uint64_t deferred;     /* candidates replayed serially because two threads shared a grain */
+  uint64_t kicks;        /* paper/gaussian thermostat steps */
+  uint64_t rebuilds;     /* alias-table rebuilds after the bounds changed */
+};
+
+struct dg_alias_entry {  /* one species pair i <= k of the alias table */
+  uint32_t thresh;       /* keep this pair when the second word is below thresh */
+  uint32_t self, alias;  /* pair codes i << 16 | k, species indices 0..K-1 */
+};
+
+struct dg_dsmc_thread;   /* per-thread work space (dsmc.c) */
+
+struct dg_dsmc {
+  /* the system */
+  int K;                 /* species 0..K-1 (k = j + 1); trailing species with N_k = 0 cut */
+  uint64_t N;            /* grains */
+  uint64_t *off, *cnt;   /* species j holds grains off[j] .. off[j] + cnt[j] - 1 */
+  double *m, *sigma, *gamma; /* mass, diameter, drag rate */
+  double T_g, V;         /* gas temperature, volume N1/n1 */
+  int thermostat;        /* DG_THERMO_* */
+  double h;              /* paper/gaussian: step = time of N h collisions */
+  int eps_const;         /* constant restitution (else viscoelastic through r->eps) */
+  double epsilon;        /* the constant */
+  const struct dg_restitution *r;
+  float *sqrt_akappa;    /* viscoelastic: sqrt(A kappa_ki^(2/5)), K x K */
+  struct dg_dsmc_opts opt;
+  unsigned long seed;
+  int threads;
+  struct dg_grain *g;    /* the grains */
+
+  /* the majorant and the pair table */
+  float *vmax;           /* speed bound of each species */
+  struct dg_alias_entry *alias;
+  uint32_t npairs;       /* K (K + 1) / 2 */
+  double R;              /* candidate rate */
+
+  /* time */
+  double t;              /* simulated time */
+  double t_base, tick;   /* grain time stamps: t = t_base + tick * stamp */
+  uint64_t ncand;        /* candidates drawn so far = index of the next candidate */
+  uint64_t nsync;        /* full synchronisations done (exact thermostat) */
+  double t_kick;         /* paper/gaussian: time of the last thermostat step */
+  uint64_t acc_kick;     /* collisions since then */
+
+  struct dg_dsmc_stats st;
+  uint64_t *coll_species;/* collisions each species took part in (a grain's count) */
+  uint64_t *coll_pairs;  /* K x K, i <= k, when opt.pair_counts */
+  struct dg_dsmc_thread *thr;
+};
+
+/* Build the system: species from `mx`, restitution `r` (kept by pointer: it must outlive the
+ * run), akappa for the viscoelastic pair constants, [dsmc] parameters `p`, switches `o` (NULL:
+ * defaults), and draw the initial Maxwellian at p->T0 (mean velocity of each species removed
+ * and its temperature set to T0 exactly, for N_k >= 2). Returns DG_OK or DG_EINPUT / DG_EFAIL
+ * with the message set; on success free with dg_dsmc_free. */
+int dg_dsmc_create(struct dg_dsmc **d, const struct dg_mixture *mx,
+                   const struct dg_restitution *r, int eps_model, double akappa,
+                   const struct dg_dsmc_params *p, const struct dg_dsmc_opts *o);
+void dg_dsmc_free(struct dg_dsmc *d);
+
+/* Run until simulated time t_end (the last candidate is the one that first reaches it).
+ * Stops early, between batches, when *stop becomes nonzero (stop may be NULL); returns DG_OK
+ * either way (check d->t). */
+int dg_dsmc_advance(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop);
+
+/* Per-species moments at the current time: T[j] = m <v^2>/3 and the Sonine coefficient
+ * a2[j] = (3/5) <v^4>/<v^2>^2 - 1 (either may be NULL). For the exact thermostat a grain last
+ * updated at t0 < t contributes the conditional expectations E[v^2(t)], E[v^4(t)] given
+ * v(t0), which are unbiased and need no random numbers (the README has the formulas). The
+ * species bounds vmax are also tightened to the largest stored speeds. Deterministic: the
+ * sums run over fixed chunks, whatever the thread count. */
+void dg_dsmc_measure(struct dg_dsmc *d, double *T, double *a2);
+
+/* Bring every grain to the current time (exact thermostat) and restart the time stamps. */
+void dg_dsmc_sync(struct dg_dsmc *d);
+
+/* Memory held, and bytes per grain of it (grain store + everything else divided by N). */
+double dg_dsmc_bytes(const struct dg_dsmc *d);
+
+/* The collision rule, Eq. v1v2, for unit vector e: v_a -= (m_b/(m_a+m_b))(1+eps)(g.e)e,
+ * v_b += (m_a/(m_a+m_b))(1+eps)(g.e)e with g = v_a - v_b. */
+void dg_dsmc_collide(float va[3], float vb[3], double ma, double mb, const float e[3],
+                     double eps);
+
+/* Checkpoint: the whole state (grains, counters, time, bounds) and `nextra` doubles of the
+ * caller's (its accumulated samples), written atomically. Reading checks that the file was
+ * written for the same system (K, N, seed, thermostat) and returns the caller's doubles in a
+ * malloc'd array. */
+int dg_dsmc_checkpoint_write(const struct dg_dsmc *d, const char *path, const double *extra,
+                             uint64_t nextra);
+int dg_dsmc_checkpoint_read(struct dg_dsmc *d, const char *path, double **extra,
+                            uint64_t *nextra);
+#endif

@@ -1,0 +1,265 @@
+/* dustgas.h: the public API of dustgas, a toolkit for size-polydisperse dust in a
+ * molecular gas (Osinsky, Bodrova, Brilliantov, "Size-polydisperse dust in molecular gas:
+ * Energy equipartition versus non-equipartition"; equation labels below are the paper's).
+ *
+ * Units. The kinetic theory and the DSMC work in reduced units: k_B = 1, masses in units of
+ * the scene's m1, lengths in units of sigma1, temperatures in units chosen by the user (T_g is
+ * given in them). The SI estimator (astro.h) converts to these units before calling the theory.
+ *
+ * Errors. Functions return a DG_* status (0 = success). A failing function stores a message
+ * with dg_error_set(); the command line prints dg_error_message() and exits with the status:
+ * DG_EINPUT (2) bad input, DG_EFAIL (1) a run that failed. Nothing in the library calls exit().
+ */
+#ifndef DUSTGAS_H
+#define DUSTGAS_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* ---- status codes and the one error path ---------------------------------------------- */
+enum { DG_OK = 0, DG_EFAIL = 1, DG_EINPUT = 2 };
+
+/* Record a printf-style message for the current failure and return `status`, so that a
+ * caller writes `return dg_error_set(DG_EINPUT, "%s:%d: %s: %s", ...)`. The message is kept in
+ * a thread-local buffer until the next call. */
+int dg_error_set(int status, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+const char *dg_error_message(void);
+
+/* The program version: `git describe --always --dirty` at build time. */
+extern const char dg_version[];
+
+/* ---- scene ------------------------------------------------------------------------------ */
+#define DG_PATH_MAX 1024
+#define DG_MAX_SPECIES 100000
+
+enum dg_distribution { DG_DIST_POWER, DG_DIST_FLAT, DG_DIST_LIST };
+enum dg_eps_model { DG_EPS_CONSTANT, DG_EPS_VISCOELASTIC };
+enum dg_visco_form { DG_VISCO_SERIES, DG_VISCO_EXACT };
+enum dg_thermostat { DG_THERMO_EXACT, DG_THERMO_PAPER, DG_THERMO_GAUSSIAN };
+enum dg_spacing { DG_SPACING_LINEAR, DG_SPACING_LOG };
+
+/* What a run computes: [output] keys. Nothing that is not asked for is computed. */
+struct dg_output_params {
+  int cubic;             /* steady: solve the cubic, Eq. x (default 1) */
+  int single;            /* steady: solve the single equation EqT1 (default 1) */
+  int full;              /* steady: solve the full K-species system, Eq. Tsteady (default 1) */
+  char species[256];     /* species in tables: "all" or a list of k and ranges "1-10,20" */
+  int a2;                /* dsmc: write the Sonine coefficient a2 per species (default 1) */
+  int pair_counts;       /* dsmc: write collision counts by species pair (default 0) */
+};
+
+/* [mixture] Species k = 1..K, m_k = k m1, sigma_k = sigma1 k^(1/3). */
+struct dg_mixture_params {
+  int distribution;      /* power (n_k = n1 k^-theta), flat (n_k = n1, k <= kmax), list */
+  double theta;          /* power-law exponent (default 3) */
+  int kmax;              /* largest species K (required unless distribution = list) */
+  double n1;             /* number density of monomers, reduced units (default 1) */
+  double m1;             /* monomer mass (default 1) */
+  double sigma1;         /* monomer diameter (default 1) */
+  char list[DG_PATH_MAX];/* for distribution = list: file of "k n_k" rows, relative to scene */
+};
+
+/* [collisions] */
+struct dg_collision_params {
+  int model;             /* constant | viscoelastic */
+  double epsilon;        /* constant restitution coefficient, in (0,1] (model = constant) */
+  double akappa;         /* A kappa^(2/5) of the monomer pair, reduced units (viscoelastic);
+                            kappa_ki per Eq. kappa corrected as in NOTES.md 1.2 */
+  int visco;             /* series (Eq. epsx, 20 terms) | exact (contact ODE, tabulated) */
+};
+
+/* [gas] gamma_0k = gamma01 (sigma_k/sigma1)^2 m1/m_k, gamma_k = gamma_0k sqrt(T_g). */
+struct dg_gas_params {
+  double T_g;            /* gas temperature, reduced units (required) */
+  double gamma01;        /* drag coefficient of monomers before the T_g factor (default 0.5) */
+  double gamma01_Tg_power; /* gamma01 is multiplied by T_g^p: p = -1.5 gives the paper's
+                              Fig. 1 choice gamma01 = T_g^(-3/2)/2 (default 0) */
+};
+
+/* [steady] Newton solver of the full system. */
+struct dg_steady_params {
+  double tol;            /* relative residual to reach (default 1e-12) */
+  int max_iter;          /* Newton iterations at most (default 100) */
+};
+
+/* [evolve] Transient of Eq. sys with GSL odeiv2. */
+struct dg_evolve_params {
+  char stepper[16];      /* rk8pd | rkf45 | rkck | rk4 | rk4imp | bsimp | msadams | msbdf */
+  double T0;             /* initial temperature of every species (default 1) */
+  double t_end;          /* end time, reduced units (default 100) */
+  int samples;           /* output times (default 101) */
+  int spacing;           /* linear | log (log: t_end 10^(-3+3i/(samples-1)) ... ) */
+  double rtol, atol;     /* error control (defaults 1e-10, 0) */
+  double stop_tol;       /* stop when max_k |dT_k/dt|/T_k < stop_tol (default 0: never) */
+  int max_steps;         /* step budget; exceeded = too slow or unstable (default 1000000) */
+};
+
+/* [dsmc] Direct Simulation Monte Carlo (dsmc.h). */
+struct dg_dsmc_params {
+  double N1;             /* monomers; N_k = floor(N1 n_k / n1) (required for dsmc) */
+  double t_end;          /* simulated time, reduced units (default 10) */
+  double transient;      /* averages are taken for t > transient (default t_end/2) */
+  int samples;           /* sample times (default 101) */
+  int thermostat;        /* exact | paper | gaussian (default exact) */
+  double h;              /* paper/gaussian: thermostat step = time of N h collisions (0.1) */
+  unsigned long seed;    /* random seed (default 1) */
+  int threads;           /* worker threads (default 2) */
+  double T0;             /* initial temperature (default 1) */
+};
+
+/* [disk] and [material]: the SI estimator (astro.h). */
+struct dg_disk_params {
+  double T_g_K;          /* gas temperature [K] */
+  double n_g_m3;         /* gas number density [m^-3] */
+  double m_g_g_mol;      /* gas molecule molar mass [g/mol] (default 40, as the paper) */
+  double dust_to_gas;    /* n_1/n_g (dust_to_gas_by = number) or dust/gas mass ratio (mass) */
+  int dust_to_gas_by;    /* number | mass */
+  int drag;              /* paper | epstein_specular | epstein_diffuse */
+  double sigma_m;        /* diameter of the smallest grains [m] */
+  double sigma_c_min_m, sigma_c_max_m; /* range searched for the critical diameter [m] */
+  double pair_sigma2_m;  /* second grain diameter for an extra W_ad pair [m] (0 = none) */
+  int model;             /* fixed (T_g_K, n_g_m3 as given) | mmsn (both from r_AU) */
+  double r_AU;           /* mmsn: distance from the Sun [AU] (default 1) */
+  double mu;             /* mmsn: mean molecular weight for c_s and n_mid (default 2.34) */
+};
+struct dg_material_params {
+  double rho_kg_m3;      /* material density [kg/m^3] */
+  double Y_Pa;           /* Young's modulus [Pa] */
+  double nu;             /* Poisson ratio */
+  double chi_J_m2;       /* surface tension [J/m^2] */
+  double A_s;            /* viscous constant A [s] (collisions.model = viscoelastic) */
+};
+
+/* One scene: every section, resolved (file, then command-line overrides, then defaults). */
+struct dg_scene {
+  char path[DG_PATH_MAX];        /* the scene file */
+  struct dg_mixture_params mixture;
+  struct dg_collision_params collisions;
+  struct dg_gas_params gas;
+  struct dg_output_params output;
+  struct dg_steady_params steady;
+  struct dg_evolve_params evolve;
+  struct dg_dsmc_params dsmc;
+  struct dg_disk_params disk;
+  struct dg_material_params material;
+  char resolved[16384];          /* the resolved scene as INI text, for output metadata */
+  int key_line[192];             /* where each key of the table got its value: > 0 the file
+                                    line, -1 the command line, 0 the default */
+};
+
+/* Fail with "file:line: section.key: required by this command" unless the key was given. */
+int dg_scene_require_theory(const struct dg_scene *s); /* kmax, T_g, epsilon or akappa */
+int dg_scene_require(const struct dg_scene *s, const char *section_dot_key);
+/* "file:line: section.key" (or "file: section.key" / "command line: ...") for messages. */
+const char *dg_scene_where(const struct dg_scene *s, const char *section_dot_key);
+
+/* Read `path`, apply `noverride` overrides "section.key=value", fill defaults and validate.
+ * On bad input returns DG_EINPUT with a message "file:line: section.key: reason". */
+int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *const *overrides);
+/* Print every known key with its default and meaning (for --help). */
+void dg_scene_print_keys(FILE *f, const char *sections);
+/* Is species k selected by output.species? */
+int dg_scene_species_selected(const struct dg_scene *s, int k);
+
+/* ---- mixture ---------------------------------------------------------------------------- */
+/* Species arrays, index 0..K-1 for k = 1..K (mass m[j] = k m1 with k = j+1). */
+struct dg_mixture {
+  int K;                 /* number of species */
+  double *n;             /* number densities n_k */
+  double *m;             /* masses m_k = k m1 */
+  double *sigma;         /* diameters sigma_k = sigma1 k^(1/3) */
+  double *gamma;         /* drag rates gamma_k = gamma_0k sqrt(T_g) */
+  double T_g;            /* gas temperature */
+};
+int dg_mixture_create(struct dg_mixture *mx, const struct dg_scene *s);
+void dg_mixture_free(struct dg_mixture *mx);
+
+/* ---- restitution (restitution.c) ------------------------------------------------------- */
+/* eps depends on the impact through s = (A kappa_ki^(2/5))^(1/2) |v_n|^(1/10) (Eq. epsx). A
+ * restitution model also gives the collision-rate-weighted thermal moments used by the
+ * cooling rates: F_p(q) = int_0^inf y e^-y (1 + eps(q y^(1/20)))^p dy, p = 1, 2, where
+ * q = (A kappa_ki^(2/5))^(1/2) (2 s2)^(1/20) and s2 = T_k/m_k + T_i/m_i, with dF_p/dq. */
+struct dg_restitution {
+  const char *name;
+  double epsilon;        /* constant model only */
+  double (*eps)(const struct dg_restitution *r, double s);
+  void (*moments)(const struct dg_restitution *r, double q, double F[2], double dF[2]);
+  void *table;           /* exact model: the tabulated eps(s) */
+};
+int dg_restitution_create(struct dg_restitution *r, const struct dg_scene *s);
+void dg_restitution_free(struct dg_restitution *r);
+double dg_eps_series(double s);          /* Eq. epsx, 20 terms, NOTES.md 3 table */
+int dg_eps_contact(double s, double *eps);/* integrate the contact ODE once (NOTES.md 3) */
+extern const double dg_h[21];            /* h_0..h_20 (h_0 = 1 unused) */
+#define DG_SERIES_S_VALID 0.7            /* series error 1.5e-6 here; beyond it, invalid */
+/* A kappa_ki^(2/5) = akappa (f(k,i)/sqrt 2)^(2/5), Eq. kappa corrected (NOTES.md 1.2). */
+double dg_akappa_pair(double akappa, double k, double i);
+
+/* ---- cooling rates (cooling.c) ---------------------------------------------------------- */
+/* Q_ki = T_k xi_ki, the rate at which collisions with species i lower T_k, at arbitrary T_k,
+ * T_i (Eqs. xikconst, xikvisc). dQ[0] = dQ/dT_k, dQ[1] = dQ/dT_i (for i == k the two add). */
+double dg_cooling_Q(const struct dg_mixture *mx, const struct dg_restitution *r, double akappa,
+                    int k, int i, double Tk, double Ti, double dQ[2]);
+
+/* ---- steady states (steady.c) ----------------------------------------------------------- */
+double dg_cubic_root(double b);          /* root in (0,1) of x^3 + b x^2 - b = 0, Eq. x */
+double dg_cubic_paper(double b);         /* the printed closed form, Eq. x2 (NaN b > 2.598) */
+struct dg_steady_result {
+  double b, B;           /* b = 2 gamma_01/xi_01 at equipartition; B = x^2 = T1/T_g */
+  double T1_cubic;       /* T_1 = B T_g from the cubic (constant eps; viscoelastic: b(T_g)) */
+  double T1_single;      /* T_1 from EqT1 with b = b(T_1) */
+  double *T;             /* full system: T_k, k = 1..K (NULL unless computed) */
+  int iterations;        /* Newton iterations of the full solve */
+  double residual;       /* max_k |F_k| / (2 gamma_k T_g + sum_i |Q_ki|) at the solution */
+};
+/* b at equipartition T_k = T1 (constant eps: independent of T1). */
+double dg_b_of_T1(const struct dg_mixture *mx, const struct dg_restitution *r, double akappa,
+                  double T1);
+int dg_steady_single(const struct dg_mixture *mx, const struct dg_restitution *r,
+                     double akappa, double *T1);
+int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r, double akappa,
+                   const struct dg_steady_params *p, double *T, int *iterations,
+                   double *residual);
+
+/* ---- transient (kinetics.c) ------------------------------------------------------------- */
+/* Right-hand side of Eq. sys, and its Jacobian J[k*K + i] = d(dT_k/dt)/dT_i (J may be NULL). */
+void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, double akappa,
+                const double *T, double *dTdt, double *J);
+
+/* Integrate Eq. sys from T_k(0) = p->T0 and record T_k at the `nt` times t[] (t[0] = 0),
+ * into T[j*K + k]. Stops early when max_k |dT_k/dt|/T_k < p->stop_tol at a sample time;
+ * *nt_done tells how many samples were written, *steps the stepper's steps. Fails with a
+ * message naming the stepper when it needs more than p->max_steps steps (a stiff problem for
+ * an explicit stepper) or cannot proceed. */
+int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r, double akappa,
+              const struct dg_evolve_params *p, int nt, const double *t, double *T,
+              int *nt_done, unsigned long *steps);
+/* Is `name` one of the steppers, and is it implicit (uses the Jacobian)? -1: unknown. */
+int dg_stepper_implicit(const char *name);
+
+/* ---- output (output.c) ------------------------------------------------------------------ */
+/* Atomic files: dg_atomic_open writes to "path.tmp.PID"; dg_atomic_commit renames it onto
+ * path; dg_atomic_abort removes it. */
+struct dg_atomic { char path[DG_PATH_MAX], tmp[DG_PATH_MAX + 32]; FILE *f; };
+int dg_atomic_open(struct dg_atomic *a, const char *path);
+int dg_atomic_commit(struct dg_atomic *a);
+void dg_atomic_abort(struct dg_atomic *a);
+/* Scalar lines of the TSV contract: "# name = value". */
+void dg_tsv_scalar(FILE *f, const char *name, double v);
+void dg_tsv_scalar_str(FILE *f, const char *name, const char *v);
+/* Header lines every table starts with: program, version, scene path, command. */
+void dg_tsv_preamble(FILE *f, const char *command, const struct dg_scene *s);
+
+/* HDF5 output, H5MD-style: observables/<name>/{time,value} with value[t][j] for the selected
+ * columns (species numbers k in observables/<name>/species). The file is written under a
+ * temporary name and renamed by dg_h5_close(h, 1); dg_h5_close(h, 0) removes it. The root
+ * carries attributes program, version, command, scene (the resolved INI text). */
+struct dg_h5;
+int dg_h5_open(struct dg_h5 **h, const char *path, const char *command, const struct dg_scene *s);
+int dg_h5_attr_double(struct dg_h5 *h, const char *name, double v);
+int dg_h5_attr_string(struct dg_h5 *h, const char *name, const char *v);
+int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *time, int ncol,
+                     const int *species, const double *value);
+int dg_h5_close(struct dg_h5 *h, int commit);
+
+#endif

@@ -1,0 +1,117 @@
+/* mixture.c: the species of a scene. Species k = 1..K has mass m_k = k m1, diameter
+ * sigma_k = sigma1 k^(1/3) (uniform spheres of one material) and number density n_k from the
+ * size distribution. The gas drag is gamma_k = gamma_0k sqrt(T_g) with
+ * gamma_0k = gamma_01 (sigma_k/sigma1)^2 m1/m_k (Sec. II, after Eq. sys), where
+ * gamma_01 = gamma01 T_g^p (p = gas.gamma01_Tg_power). */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dustgas.h"
+
+/* The list file: "k n_k" rows, '#' comments; k a positive integer, n_k >= 0 and finite.
+ * Its path is relative to the scene's folder unless absolute. */
+static int read_list(struct dg_mixture *mx, const struct dg_scene *s) {
+  char path[2 * DG_PATH_MAX];
+  const char *slash = strrchr(s->path, '/');
+  if (s->mixture.list[0] == '/' || !slash) snprintf(path, sizeof path, "%s", s->mixture.list);
+  else snprintf(path, sizeof path, "%.*s/%s", (int)(slash - s->path), s->path, s->mixture.list);
+  FILE *f = fopen(path, "r");
+  if (!f)
+    return dg_error_set(DG_EINPUT, "%s: cannot open %s: %s",
+                        dg_scene_where(s, "mixture.list"), path, strerror(errno));
+  char line[512];
+  int lineno = 0, K = 0, cap = 0, st = DG_OK;
+  double *n = NULL;
+  while (fgets(line, sizeof line, f)) {
+    lineno++;
+    char *p = line, *end;
+    while (*p == ' ' || *p == '\t') p++;
+    if (*p == '#' || *p == '\n' || !*p) continue;
+    double k = strtod(p, &end), v;
+    if (end == p || k < 1 || k > DG_MAX_SPECIES || k != floor(k)) {
+      st = dg_error_set(DG_EINPUT, "%s:%d: mixture.list: k must be an integer in 1..%d",
+                        path, lineno, DG_MAX_SPECIES);
+      break;
+    }
+    p = end;
+    v = strtod(p, &end);
+    while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n') end++;
+    if (end == p || *end || !isfinite(v) || v < 0) {
+      st = dg_error_set(DG_EINPUT, "%s:%d: mixture.list: n_k must be a finite number >= 0",
+                        path, lineno);
+      break;
+    }
+    int ki = (int)k;
+    if (ki > cap) {
+      int nc = ki > 2 * cap ? ki : 2 * cap;
+      double *nn = realloc(n, nc * sizeof *n);
+      if (!nn) {
+        st = dg_error_set(DG_EFAIL, "out of memory reading %s", path);
+        break;
+      }
+      memset(nn + cap, 0, (nc - cap) * sizeof *n);
+      n = nn, cap = nc;
+    }
+    if (n[ki - 1] != 0) {
+      st = dg_error_set(DG_EINPUT, "%s:%d: mixture.list: species %d given twice", path, lineno,
+                        ki);
+      break;
+    }
+    n[ki - 1] = v;
+    if (ki > K) K = ki;
+  }
+  fclose(f);
+  if (!st && K == 0)
+    st = dg_error_set(DG_EINPUT, "%s: mixture.list: no species in the file", path);
+  if (!st && n[0] <= 0)
+    st = dg_error_set(DG_EINPUT, "%s: mixture.list: the monomers (k = 1) need n_1 > 0", path);
+  if (st) {
+    free(n);
+    return st;
+  }
+  mx->K = K;
+  mx->n = n;
+  return DG_OK;
+}
+
+int dg_mixture_create(struct dg_mixture *mx, const struct dg_scene *s) {
+  const struct dg_mixture_params *p = &s->mixture;
+  memset(mx, 0, sizeof *mx);
+  if (p->distribution == DG_DIST_LIST) {
+    int st = read_list(mx, s);
+    if (st) return st;
+  } else {
+    mx->K = p->kmax;
+    if (!(mx->n = malloc(mx->K * sizeof *mx->n)))
+      return dg_error_set(DG_EFAIL, "out of memory for %d species", mx->K);
+    for (int j = 0; j < mx->K; j++)
+      mx->n[j] = p->distribution == DG_DIST_FLAT ? p->n1 : p->n1 * pow(j + 1.0, -p->theta);
+  }
+  int K = mx->K;
+  mx->m = malloc(K * sizeof *mx->m);
+  mx->sigma = malloc(K * sizeof *mx->sigma);
+  mx->gamma = malloc(K * sizeof *mx->gamma);
+  if (!mx->m || !mx->sigma || !mx->gamma) {
+    dg_mixture_free(mx);
+    return dg_error_set(DG_EFAIL, "out of memory for %d species", K);
+  }
+  mx->T_g = s->gas.T_g;
+  double gamma01 = s->gas.gamma01 * pow(s->gas.T_g, s->gas.gamma01_Tg_power);
+  for (int j = 0; j < K; j++) {
+    double k = j + 1.0, c = cbrt(k);
+    mx->m[j] = k * p->m1;
+    mx->sigma[j] = p->sigma1 * c;
+    mx->gamma[j] = gamma01 * c * c / k * sqrt(s->gas.T_g); /* gamma_0k sqrt(T_g) */
+  }
+  return DG_OK;
+}
+
+void dg_mixture_free(struct dg_mixture *mx) {
+  free(mx->n);
+  free(mx->m);
+  free(mx->sigma);
+  free(mx->gamma);
+  memset(mx, 0, sizeof *mx);
+}

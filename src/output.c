@@ -1,0 +1,146 @@
+/* output.c: atomic files, the TSV contract (DESIGN.md) and HDF5 files, H5MD-style.
+ * Every file is written under a temporary name in the same folder and renamed when complete,
+ * so an interrupted run never leaves a file that looks finished. */
+#include <errno.h>
+#include <hdf5.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "dustgas.h"
+
+int dg_atomic_open(struct dg_atomic *a, const char *path) {
+  if (strlen(path) >= sizeof a->path)
+    return dg_error_set(DG_EINPUT, "%.64s...: output path too long", path);
+  strcpy(a->path, path);
+  snprintf(a->tmp, sizeof a->tmp, "%s.tmp.%ld", path, (long)getpid());
+  if (!(a->f = fopen(a->tmp, "w")))
+    return dg_error_set(DG_EFAIL, "%s: cannot write: %s", a->tmp, strerror(errno));
+  return DG_OK;
+}
+
+int dg_atomic_commit(struct dg_atomic *a) {
+  int bad = ferror(a->f);
+  if (fflush(a->f) || fsync(fileno(a->f))) bad = 1;
+  if (fclose(a->f)) bad = 1;
+  a->f = NULL;
+  if (bad || rename(a->tmp, a->path)) {
+    int e = errno;
+    remove(a->tmp);
+    return dg_error_set(DG_EFAIL, "%s: write failed: %s", a->path, strerror(e));
+  }
+  return DG_OK;
+}
+
+void dg_atomic_abort(struct dg_atomic *a) {
+  if (a->f) fclose(a->f);
+  a->f = NULL;
+  remove(a->tmp);
+}
+
+void dg_tsv_scalar(FILE *f, const char *name, double v) { fprintf(f, "# %s = %.17g\n", name, v); }
+
+void dg_tsv_scalar_str(FILE *f, const char *name, const char *v) {
+  fprintf(f, "# %s = %s\n", name, v);
+}
+
+void dg_tsv_preamble(FILE *f, const char *command, const struct dg_scene *s) {
+  dg_tsv_scalar_str(f, "program", "dustgas");
+  dg_tsv_scalar_str(f, "version", dg_version);
+  dg_tsv_scalar_str(f, "command", command);
+  dg_tsv_scalar_str(f, "scene", s->path);
+}
+
+/* ---- HDF5 ------------------------------------------------------------------------------- */
+struct dg_h5 {
+  hid_t file;
+  char path[DG_PATH_MAX], tmp[DG_PATH_MAX + 32];
+};
+
+static int attr_string(hid_t loc, const char *name, const char *v) {
+  hid_t type = H5Tcopy(H5T_C_S1), space = H5Screate(H5S_SCALAR);
+  H5Tset_size(type, strlen(v) + 1);
+  hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t e = a < 0 ? -1 : H5Awrite(a, type, v);
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+  return e < 0 ? dg_error_set(DG_EFAIL, "HDF5: cannot write attribute %s", name) : DG_OK;
+}
+
+int dg_h5_open(struct dg_h5 **hp, const char *path, const char *command,
+               const struct dg_scene *s) {
+  struct dg_h5 *h = calloc(1, sizeof *h);
+  if (!h) return dg_error_set(DG_EFAIL, "out of memory");
+  if (strlen(path) >= sizeof h->path) {
+    free(h);
+    return dg_error_set(DG_EINPUT, "%.64s...: output path too long", path);
+  }
+  strcpy(h->path, path);
+  snprintf(h->tmp, sizeof h->tmp, "%s.tmp.%ld", path, (long)getpid());
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* our messages, not HDF5's stack dumps */
+  h->file = H5Fcreate(h->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (h->file < 0) {
+    free(h);
+    return dg_error_set(DG_EFAIL, "%s: cannot create HDF5 file", path);
+  }
+  *hp = h;
+  int st = attr_string(h->file, "program", "dustgas");
+  if (!st) st = attr_string(h->file, "version", dg_version);
+  if (!st) st = attr_string(h->file, "command", command);
+  if (!st) st = attr_string(h->file, "scene", s->resolved);
+  if (!st) st = attr_string(h->file, "scene_path", s->path);
+  if (st) dg_h5_close(h, 0), *hp = NULL;
+  return st;
+}
+
+int dg_h5_attr_double(struct dg_h5 *h, const char *name, double v) {
+  hid_t space = H5Screate(H5S_SCALAR);
+  hid_t a = H5Acreate2(h->file, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t e = a < 0 ? -1 : H5Awrite(a, H5T_NATIVE_DOUBLE, &v);
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(space);
+  return e < 0 ? dg_error_set(DG_EFAIL, "HDF5: cannot write attribute %s", name) : DG_OK;
+}
+
+int dg_h5_attr_string(struct dg_h5 *h, const char *name, const char *v) {
+  return attr_string(h->file, name, v);
+}
+
+static herr_t write_dataset(hid_t loc, const char *name, hid_t type, int rank,
+                            const hsize_t *dims, const void *data) {
+  hid_t space = H5Screate_simple(rank, dims, NULL);
+  hid_t d = H5Dcreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t e = d < 0 ? -1 : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  if (d >= 0) H5Dclose(d);
+  H5Sclose(space);
+  return e;
+}
+
+int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *time, int ncol,
+                     const int *species, const double *value) {
+  char group[256];
+  snprintf(group, sizeof group, "observables/%s", name);
+  hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  hid_t g = H5Gcreate2(h->file, group, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  H5Pclose(lcpl);
+  if (g < 0) return dg_error_set(DG_EFAIL, "HDF5: cannot create %s", group);
+  hsize_t dt[1] = {(hsize_t)nt}, dv[2] = {(hsize_t)nt, (hsize_t)ncol}, ds[1] = {(hsize_t)ncol};
+  herr_t e = write_dataset(g, "time", H5T_NATIVE_DOUBLE, 1, dt, time);
+  if (e >= 0) e = write_dataset(g, "value", H5T_NATIVE_DOUBLE, 2, dv, value);
+  if (e >= 0 && species) e = write_dataset(g, "species", H5T_NATIVE_INT, 1, ds, species);
+  H5Gclose(g);
+  return e < 0 ? dg_error_set(DG_EFAIL, "HDF5: cannot write %s", group) : DG_OK;
+}
+
+int dg_h5_close(struct dg_h5 *h, int commit) {
+  int st = DG_OK;
+  if (H5Fclose(h->file) < 0) st = dg_error_set(DG_EFAIL, "%s: HDF5 close failed", h->path);
+  if (commit && !st && rename(h->tmp, h->path))
+    st = dg_error_set(DG_EFAIL, "%s: rename failed: %s", h->path, strerror(errno));
+  if (!commit || st) remove(h->tmp);
+  free(h);
+  return st;
+}

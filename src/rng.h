@@ -1,0 +1,77 @@
+/* rng.h: counter-based random numbers (Random123 Philox 4x32-10) and the conversions the DSMC
+ * needs. There is no generator state: a block of four 32-bit words is a pure function of the
+ * key (the run's seed) and a 128-bit counter, here (index lo, index hi, sub-block, purpose).
+ * Each random decision of a run is given its own counter (candidate n, sub-block j; or grain g
+ * of thermostat step s), so the numbers a run uses do not depend on how many threads drew them
+ * or in what order, and a restarted run draws exactly what the uninterrupted one drew. */
+#ifndef DG_RNG_H
+#define DG_RNG_H
+#include <math.h>
+#include <stdint.h>
+
+#include <Random123/philox.h>
+
+/* What a counter block is for: the fourth counter word. Distinct purposes never share a
+ * counter, so their numbers are independent. */
+enum {
+  DG_RNG_CAND = 1,   /* DSMC candidate n: pair, grains, acceptance, direction, OU noise */
+  DG_RNG_INIT = 2,   /* initial Maxwellian velocity of grain g */
+  DG_RNG_KICK = 3,   /* paper/gaussian thermostat step s, grain g */
+  DG_RNG_SYNC = 4,   /* exact thermostat: bringing grain g to a common time, sync number s */
+  DG_RNG_TEST = 5    /* tests and benchmarks */
+};
+
+struct dg_rng { philox4x32_key_t key; };
+
+static inline void dg_rng_init(struct dg_rng *r, unsigned long seed) {
+  r->key.v[0] = (uint32_t)seed;
+  r->key.v[1] = (uint32_t)((uint64_t)seed >> 32) ^ 0x9E3779B9u;
+}
+
+/* The block (index, sub, purpose): four independent uniform 32-bit words in w[0..3].
+ * `sub` packs a sub-block number (low 16 bits) and, where needed, a step or sync count. */
+static inline void dg_rng_block(const struct dg_rng *r, uint64_t index, uint32_t sub,
+                                uint32_t purpose, uint32_t w[4]) {
+  philox4x32_ctr_t c = {{(uint32_t)index, (uint32_t)(index >> 32), sub, purpose}};
+  philox4x32_ctr_t o = philox4x32(c, r->key);
+  w[0] = o.v[0]; w[1] = o.v[1]; w[2] = o.v[2]; w[3] = o.v[3];
+}
+
+/* Uniform in (0, 1): never 0 (safe for log) and, in float, at most 1. */
+static inline float dg_u01f(uint32_t w) { return (float)w * 0x1p-32f + 0x1p-33f; }
+static inline double dg_u01(uint32_t w) { return ((double)w + 0.5) * 0x1p-32; }
+/* Uniform integer in [0, n) by multiply-shift (bias below n / 2^32, < 1e-1 ppm here). */
+static inline uint32_t dg_uint_below(uint32_t w, uint32_t n) {
+  return (uint32_t)(((uint64_t)w * n) >> 32);
+}
+
+/* Two independent N(0,1) from two words, Box-Muller. The radius uses the full 32 bits of the
+ * first word, so the distribution is exact up to |z| = sqrt(2 ln 2^33) = 6.76 (probability
+ * beyond 1e-10); the float angle has 24 bits. */
+static inline void dg_normal2f(uint32_t w0, uint32_t w1, float *z0, float *z1) {
+  float rad = sqrtf(-2.0f * logf(dg_u01f(w0)));
+  float phi = 6.283185307179586f * (float)(w1 >> 8) * 0x1p-24f;
+  *z0 = rad * cosf(phi);
+  *z1 = rad * sinf(phi);
+}
+static inline void dg_normal2(uint32_t w0, uint32_t w1, double *z0, double *z1) {
+  double rad = sqrt(-2.0 * log(dg_u01(w0)));
+  double phi = 6.283185307179586 * dg_u01(w1);
+  *z0 = rad * cos(phi);
+  *z1 = rad * sin(phi);
+}
+
+/* A uniform random unit vector from two words (Archimedes: z uniform in [-1,1]). */
+static inline void dg_unit_vector(uint32_t w0, uint32_t w1, float e[3]) {
+  float z = 2.0f * dg_u01f(w0) - 1.0f;
+  float rho = sqrtf(fmaxf(0.0f, 1.0f - z * z));
+  float phi = 6.283185307179586f * (float)(w1 >> 8) * 0x1p-24f;
+  e[0] = rho * cosf(phi);
+  e[1] = rho * sinf(phi);
+  e[2] = z;
+}
+
+/* Self-check of the Philox implementation against Random123's known-answer vector (kat):
+ * returns 0 when it matches. */
+int dg_rng_selftest(void);
+#endif

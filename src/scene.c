@@ -1,0 +1,456 @@
+/* scene.c: scene files (INI, parsed with inih) and their validation.
+ *
+ * Every key of every section is one row of the table below: type, offset in struct
+ * dg_scene, physical range, default and meaning. Loading is: defaults, then the file, then
+ * the command-line overrides "section.key=value", then the checks that involve several keys.
+ * Any failure is reported as "file:line: section.key: reason" and returns DG_EINPUT. */
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dustgas.h"
+
+enum key_type { T_DOUBLE, T_INT, T_ULONG, T_STRING, T_ENUM, T_BOOL };
+
+struct key {
+  const char *section, *name;
+  enum key_type type;
+  size_t offset, size;      /* size: for strings */
+  double min, max;          /* allowed range of numbers */
+  int open_min, open_max;   /* 1: the bound itself is excluded */
+  const char *const *choices; /* enum names, index = value */
+  const char *def;          /* default as text; NULL: no default (required where used) */
+  const char *help;         /* meaning and unit */
+};
+
+static const char *const dist_names[] = {"power", "flat", "list", NULL};
+static const char *const model_names[] = {"constant", "viscoelastic", NULL};
+static const char *const visco_names[] = {"series", "exact", NULL};
+static const char *const thermo_names[] = {"exact", "paper", "gaussian", NULL};
+static const char *const spacing_names[] = {"linear", "log", NULL};
+static const char *const by_names[] = {"number", "mass", NULL};
+static const char *const drag_names[] = {"paper", "epstein_specular", "epstein_diffuse", NULL};
+static const char *const disk_model_names[] = {"fixed", "mmsn", NULL};
+
+#define OFF(f) offsetof(struct dg_scene, f)
+#define NUM(sec, key, ty, f, lo, hi, olo, ohi, def, help) \
+  {sec, key, ty, OFF(f), 0, lo, hi, olo, ohi, NULL, def, help}
+#define STR(sec, key, f, def, help) \
+  {sec, key, T_STRING, OFF(f), sizeof(((struct dg_scene *)0)->f), 0, 0, 0, 0, NULL, def, help}
+#define ENUM(sec, key, f, names, def, help) \
+  {sec, key, T_ENUM, OFF(f), 0, 0, 0, 0, 0, names, def, help}
+#define BOOL(sec, key, f, def, help) {sec, key, T_BOOL, OFF(f), 0, 0, 1, 0, 0, NULL, def, help}
+
+static const double INF = HUGE_VAL;
+
+static const struct key keys[] = {
+    ENUM("mixture", "distribution", mixture.distribution, dist_names, "power",
+         "size distribution: power (n_k = n1 k^-theta), flat (n_k = n1), list (file)"),
+    NUM("mixture", "theta", T_DOUBLE, mixture.theta, -50, 50, 0, 0, "3",
+        "power-law exponent of n_k = n1 k^-theta"),
+    NUM("mixture", "kmax", T_INT, mixture.kmax, 1, DG_MAX_SPECIES, 0, 0, NULL,
+        "largest species K (masses m_k = k m1, k = 1..K)"),
+    NUM("mixture", "n1", T_DOUBLE, mixture.n1, 0, INF, 1, 0, "1",
+        "monomer number density [reduced units]"),
+    NUM("mixture", "m1", T_DOUBLE, mixture.m1, 0, INF, 1, 0, "1", "monomer mass [reduced]"),
+    NUM("mixture", "sigma1", T_DOUBLE, mixture.sigma1, 0, INF, 1, 0, "1",
+        "monomer diameter [reduced]; sigma_k = sigma1 k^(1/3)"),
+    STR("mixture", "list", mixture.list, "",
+        "distribution = list: file of 'k n_k' rows (path relative to the scene)"),
+
+    ENUM("collisions", "model", collisions.model, model_names, "constant",
+         "restitution model: constant | viscoelastic"),
+    NUM("collisions", "epsilon", T_DOUBLE, collisions.epsilon, 0, 1, 1, 0, NULL,
+        "constant restitution coefficient, in (0,1] (model = constant)"),
+    NUM("collisions", "akappa", T_DOUBLE, collisions.akappa, 0, INF, 0, 0, NULL,
+        "A kappa^(2/5) of the monomer pair [reduced, velocity^-1/5] (model = viscoelastic)"),
+    ENUM("collisions", "viscoelastic", collisions.visco, visco_names, "series",
+         "viscoelastic eps: series (Eq. epsx, 20 terms) | exact (contact ODE, tabulated)"),
+
+    NUM("gas", "T_g", T_DOUBLE, gas.T_g, 0, INF, 1, 0, NULL, "gas temperature [reduced]"),
+    NUM("gas", "gamma01", T_DOUBLE, gas.gamma01, 0, INF, 0, 0, "0.5",
+        "gamma_01 (gamma_1 = gamma_01 sqrt(T_g)) before the T_g^p factor [reduced]"),
+    NUM("gas", "gamma01_Tg_power", T_DOUBLE, gas.gamma01_Tg_power, -10, 10, 0, 0, "0",
+        "p in gamma_01 = gamma01 T_g^p (p = -1.5: the paper's Fig. 1 choice T_g^(-3/2)/2)"),
+
+    BOOL("output", "cubic", output.cubic, "1", "steady: solve the cubic, Eq. x"),
+    BOOL("output", "single", output.single, "1", "steady: solve EqT1 with b = b(T_1)"),
+    BOOL("output", "full", output.full, "1", "steady: solve the full system, Eq. Tsteady"),
+    STR("output", "species", output.species, "all",
+        "species written to tables: all, or k and ranges, e.g. 1-10,20,100"),
+    BOOL("output", "a2", output.a2, "1", "dsmc: Sonine coefficient a2 per species"),
+    BOOL("output", "pair_counts", output.pair_counts, "0",
+         "dsmc: collision counts by species pair"),
+
+    NUM("steady", "tol", T_DOUBLE, steady.tol, 0, 1, 1, 1, "1e-12",
+        "relative residual the Newton solve must reach"),
+    NUM("steady", "max_iter", T_INT, steady.max_iter, 1, 100000, 0, 0, "100",
+        "Newton iterations at most"),
+
+    STR("evolve", "stepper", evolve.stepper, "msbdf",
+        "GSL odeiv2 stepper: rk8pd rkf45 rkck rk4 rk2imp rk4imp bsimp msadams msbdf"),
+    NUM("evolve", "T0", T_DOUBLE, evolve.T0, 0, INF, 1, 0, "1",
+        "initial temperature of every species [reduced]"),
+    NUM("evolve", "t_end", T_DOUBLE, evolve.t_end, 0, INF, 1, 0, "100", "end time [reduced]"),
+    NUM("evolve", "samples", T_INT, evolve.samples, 2, 10000000, 0, 0, "101",
+        "output times, t = 0 and t_end included"),
+    ENUM("evolve", "spacing", evolve.spacing, spacing_names, "linear",
+         "output times: linear, or log (t_end 10^(-6 (1 - i/(samples-1))), after t = 0)"),
+    NUM("evolve", "rtol", T_DOUBLE, evolve.rtol, 0, 1, 1, 1, "1e-10", "relative tolerance"),
+    NUM("evolve", "atol", T_DOUBLE, evolve.atol, 0, INF, 0, 0, "0", "absolute tolerance"),
+    NUM("evolve", "stop_tol", T_DOUBLE, evolve.stop_tol, 0, INF, 0, 0, "0",
+        "stop when max_k |dT_k/dt|/T_k < stop_tol (0: run to t_end)"),
+    NUM("evolve", "max_steps", T_INT, evolve.max_steps, 1, 2e9, 0, 0, "1000000",
+        "step budget; past it the stepper is reported too slow or unstable"),
+
+    NUM("dsmc", "N1", T_DOUBLE, dsmc.N1, 1, 1e11, 0, 0, NULL,
+        "monomers simulated (1e7 or 10000000); N_k = floor(N1 n_k/n1)"),
+    NUM("dsmc", "t_end", T_DOUBLE, dsmc.t_end, 0, INF, 1, 0, "10", "simulated time [reduced]"),
+    NUM("dsmc", "transient", T_DOUBLE, dsmc.transient, 0, INF, 0, 0, NULL,
+        "averages use t > transient (default: t_end/2)"),
+    NUM("dsmc", "samples", T_INT, dsmc.samples, 2, 10000000, 0, 0, "101", "sample times"),
+    ENUM("dsmc", "thermostat", dsmc.thermostat, thermo_names, "exact",
+         "gas thermostat: exact (Ornstein-Uhlenbeck, no step) | paper (Eq. vthch) | gaussian"),
+    NUM("dsmc", "h", T_DOUBLE, dsmc.h, 0, INF, 1, 0, "0.1",
+        "paper/gaussian: thermostat step = time of N h collisions"),
+    NUM("dsmc", "seed", T_ULONG, dsmc.seed, 0, 1.8e19, 0, 0, "1", "random seed"),
+    NUM("dsmc", "threads", T_INT, dsmc.threads, 1, 256, 0, 0, "2", "worker threads"),
+    NUM("dsmc", "T0", T_DOUBLE, dsmc.T0, 0, INF, 1, 0, "1", "initial temperature [reduced]"),
+
+    NUM("disk", "T_g_K", T_DOUBLE, disk.T_g_K, 0, INF, 1, 0, NULL, "gas temperature [K]"),
+    NUM("disk", "n_g_m3", T_DOUBLE, disk.n_g_m3, 0, INF, 1, 0, NULL,
+        "gas number density [m^-3]"),
+    NUM("disk", "m_g_g_mol", T_DOUBLE, disk.m_g_g_mol, 0, INF, 1, 0, "40",
+        "molar mass of the gas molecules [g/mol] (the paper used 40)"),
+    NUM("disk", "dust_to_gas", T_DOUBLE, disk.dust_to_gas, 0, INF, 1, 0, "1e-3",
+        "dust-to-gas ratio: n_1/n_g (by = number) or dust/gas mass density (by = mass)"),
+    ENUM("disk", "dust_to_gas_by", disk.dust_to_gas_by, by_names, "number",
+         "how dust_to_gas is given: number (n_1/n_g) | mass (rho_dust/rho_gas)"),
+    ENUM("disk", "drag", disk.drag, drag_names, "paper",
+         "gas drag: paper (Sec. II) | epstein_specular | epstein_diffuse (NOTES.md 1.9)"),
+    NUM("disk", "sigma_m", T_DOUBLE, disk.sigma_m, 0, INF, 1, 0, NULL,
+        "diameter of the smallest grains sigma_1 [m]"),
+    NUM("disk", "sigma_c_min_m", T_DOUBLE, disk.sigma_c_min_m, 0, INF, 1, 0, "1e-9",
+        "smallest diameter searched for the critical size [m]"),
+    NUM("disk", "sigma_c_max_m", T_DOUBLE, disk.sigma_c_max_m, 0, INF, 1, 0, "1e-3",
+        "largest diameter searched for the critical size [m]"),
+    NUM("disk", "pair_sigma2_m", T_DOUBLE, disk.pair_sigma2_m, 0, INF, 0, 0, "0",
+        "diameter of a second grain for an extra W_ad pair [m] (0: none)"),
+    ENUM("disk", "model", disk.model, disk_model_names, "fixed",
+         "gas: fixed (T_g_K, n_g_m3 as given) | mmsn (midplane of the minimum-mass solar "
+         "nebula at r_AU: T = 280 K r^-1/2, Sigma_g = 1700 g cm^-2 r^-3/2)"),
+    NUM("disk", "r_AU", T_DOUBLE, disk.r_AU, 0, INF, 1, 0, "1",
+        "model = mmsn: distance from the Sun [AU]"),
+    NUM("disk", "mu", T_DOUBLE, disk.mu, 0, INF, 1, 0, "2.34",
+        "model = mmsn: mean molecular weight for c_s and n_mid"),
+
+    NUM("material", "rho_kg_m3", T_DOUBLE, material.rho_kg_m3, 0, INF, 1, 0, "2000",
+        "grain material density [kg/m^3]"),
+    NUM("material", "Y_Pa", T_DOUBLE, material.Y_Pa, 0, INF, 1, 0, "2e9",
+        "Young's modulus [Pa]"),
+    NUM("material", "nu", T_DOUBLE, material.nu, -1, 0.5, 1, 0, "0.25", "Poisson ratio"),
+    NUM("material", "chi_J_m2", T_DOUBLE, material.chi_J_m2, 0, INF, 1, 0, "0.01",
+        "surface tension [J/m^2]"),
+    NUM("material", "A_s", T_DOUBLE, material.A_s, 0, INF, 0, 0, "0",
+        "viscous constant A, Eq. A [s] (collisions.model = viscoelastic)"),
+};
+#define NKEYS (sizeof keys / sizeof keys[0])
+_Static_assert(NKEYS <= sizeof(((struct dg_scene *)0)->key_line) / sizeof(int),
+               "key_line too short for the key table");
+
+static const char *type_name(const struct key *k) {
+  switch (k->type) {
+  case T_DOUBLE: return "a finite number";
+  case T_INT: return "an integer";
+  case T_ULONG: return "a non-negative integer";
+  case T_BOOL: return "0, 1, yes, no, true or false";
+  default: return "text";
+  }
+}
+
+static const struct key *find_key(const char *section, const char *name) {
+  for (size_t i = 0; i < NKEYS; i++)
+    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].name, name)) return &keys[i];
+  return NULL;
+}
+
+static int section_known(const char *section) {
+  for (size_t i = 0; i < NKEYS; i++)
+    if (!strcmp(keys[i].section, section)) return 1;
+  return 0;
+}
+
+/* Parse `text` into the field of key `k`; on failure write the reason to `why`. */
+static int set_value(struct dg_scene *s, const struct key *k, const char *text, char *why,
+                     size_t nwhy) {
+  char *end;
+  void *field = (char *)s + k->offset;
+  while (isspace((unsigned char)*text)) text++;
+  if (k->type == T_STRING) {
+    if (strlen(text) >= k->size) {
+      snprintf(why, nwhy, "value longer than %zu characters", k->size - 1);
+      return -1;
+    }
+    strcpy(field, text);
+    return 0;
+  }
+  if (k->type == T_ENUM || k->type == T_BOOL) {
+    static const char *const bools[] = {"0", "1", "no", "yes", "false", "true", NULL};
+    const char *const *names = k->type == T_ENUM ? k->choices : bools;
+    for (int i = 0; names[i]; i++)
+      if (!strcmp(text, names[i])) {
+        *(int *)field = k->type == T_ENUM ? i : i % 2;
+        return 0;
+      }
+    int n = snprintf(why, nwhy, "'%s' is not one of:", text);
+    for (int i = 0; names[i] && n < (int)nwhy; i++)
+      n += snprintf(why + n, nwhy - n, " %s", names[i]);
+    return -1;
+  }
+  errno = 0;
+  double v = strtod(text, &end);
+  while (end != text && isspace((unsigned char)*end)) end++;
+  if (end == text || *end) {
+    snprintf(why, nwhy, "'%s' is not %s", text, type_name(k));
+    return -1;
+  }
+  if (!isfinite(v) || errno == ERANGE) {
+    snprintf(why, nwhy, "'%s' is not finite", text);
+    return -1;
+  }
+  if ((k->type == T_INT || k->type == T_ULONG) && v != floor(v)) {
+    snprintf(why, nwhy, "'%s' is not %s", text, type_name(k));
+    return -1;
+  }
+  if (v < k->min || v > k->max || (k->open_min && v == k->min) ||
+      (k->open_max && v == k->max)) {
+    snprintf(why, nwhy, "%s = %g is outside its range %s%g, %g%s", k->name, v,
+             k->open_min ? "(" : "[", k->min, k->max, k->open_max ? ")" : "]");
+    return -1;
+  }
+  switch (k->type) {
+  case T_DOUBLE: *(double *)field = v; break;
+  case T_INT: *(int *)field = (int)v; break;
+  case T_ULONG: *(unsigned long *)field = (unsigned long)v; break;
+  default: break;
+  }
+  return 0;
+}
+
+/* ---- reading the file ------------------------------------------------------------------ */
+struct reader {
+  FILE *f;
+  int line;           /* the line inih is handling now */
+  int too_long;       /* the first over-long line, if any */
+  struct dg_scene *s;
+  char error[2 * DG_PATH_MAX];
+  int status;
+};
+
+/* inih reads through this, so that the handler knows the line it is called for. */
+static char *read_line(char *str, int num, void *stream) {
+  struct reader *r = stream;
+  char *p = fgets(str, num, r->f);
+  if (!p) return NULL;
+  r->line++;
+  size_t n = strlen(p);
+  if (n == (size_t)num - 1 && p[n - 1] != '\n' && !r->too_long) r->too_long = r->line;
+  return p;
+}
+
+static int on_key(void *user, const char *section, const char *name, const char *value) {
+  struct reader *r = user;
+  if (r->status) return 1; /* keep only the first error */
+  char why[512];
+  const struct key *k = find_key(section, name);
+  if (!k) {
+    if (!section_known(section))
+      snprintf(why, sizeof why, "unknown section [%s]", section);
+    else
+      snprintf(why, sizeof why, "unknown key (run 'dustgas steady --help' for the keys)");
+  } else if (r->s->key_line[k - keys] > 0) {
+    snprintf(why, sizeof why, "given twice (first at line %d)", r->s->key_line[k - keys]);
+  } else if (set_value(r->s, k, value, why, sizeof why) == 0) {
+    r->s->key_line[k - keys] = r->line;
+    return 1;
+  }
+  snprintf(r->error, sizeof r->error, "%s:%d: %s.%s: %s", r->s->path, r->line,
+           section[0] ? section : "(no section)", name, why);
+  r->status = DG_EINPUT;
+  return 0;
+}
+
+/* ---- cross-key checks ------------------------------------------------------------------ */
+static int key_index(const char *section_dot_key) {
+  const char *dot = strchr(section_dot_key, '.');
+  if (!dot) return -1;
+  for (size_t i = 0; i < NKEYS; i++)
+    if (strlen(keys[i].section) == (size_t)(dot - section_dot_key) &&
+        !strncmp(keys[i].section, section_dot_key, dot - section_dot_key) &&
+        !strcmp(keys[i].name, dot + 1))
+      return (int)i;
+  return -1;
+}
+
+const char *dg_scene_where(const struct dg_scene *s, const char *section_dot_key) {
+  static _Thread_local char where[DG_PATH_MAX + 128];
+  int i = key_index(section_dot_key);
+  int line = i >= 0 ? s->key_line[i] : 0;
+  if (line > 0) snprintf(where, sizeof where, "%s:%d: %s", s->path, line, section_dot_key);
+  else if (line < 0) snprintf(where, sizeof where, "command line: %s", section_dot_key);
+  else snprintf(where, sizeof where, "%s: %s", s->path, section_dot_key);
+  return where;
+}
+
+int dg_scene_require(const struct dg_scene *s, const char *section_dot_key) {
+  int i = key_index(section_dot_key);
+  if (i >= 0 && s->key_line[i] != 0) return DG_OK;
+  return dg_error_set(DG_EINPUT, "%s: required key missing (%s)",
+                      dg_scene_where(s, section_dot_key), i >= 0 ? keys[i].help : "");
+}
+
+/* "all" or comma-separated k and k1-k2 ranges of positive integers. */
+static int species_match(const char *spec, int k, int *valid) {
+  *valid = 1;
+  if (!strcmp(spec, "all")) return 1;
+  const char *p = spec;
+  int hit = 0;
+  while (*p) {
+    char *end;
+    long a = strtol(p, &end, 10), b = a;
+    if (end == p || a < 1) return *valid = 0, 0;
+    p = end;
+    if (*p == '-') {
+      b = strtol(p + 1, &end, 10);
+      if (end == p + 1 || b < a) return *valid = 0, 0;
+      p = end;
+    }
+    if (k >= a && k <= b) hit = 1;
+    if (*p == ',') p++;
+    else if (*p) return *valid = 0, 0;
+  }
+  return hit;
+}
+
+int dg_scene_species_selected(const struct dg_scene *s, int k) {
+  int valid;
+  return species_match(s->output.species, k, &valid);
+}
+
+static int key_index(const char *section_dot_key);
+
+static int check_scene(struct dg_scene *s) {
+  int valid;
+  species_match(s->output.species, 1, &valid);
+  if (!valid)
+    return dg_error_set(DG_EINPUT, "%s: '%s' is not 'all' or a list like 1-10,20",
+                        dg_scene_where(s, "output.species"), s->output.species);
+  if (s->mixture.distribution == DG_DIST_LIST && !s->mixture.list[0])
+    return dg_error_set(DG_EINPUT, "%s: distribution = list needs mixture.list",
+                        dg_scene_where(s, "mixture.distribution"));
+  if (!s->key_line[key_index("dsmc.transient")]) s->dsmc.transient = 0.5 * s->dsmc.t_end;
+  if (s->dsmc.transient >= s->dsmc.t_end)
+    return dg_error_set(DG_EINPUT, "%s: transient %g must be below dsmc.t_end %g",
+                        dg_scene_where(s, "dsmc.transient"), s->dsmc.transient,
+                        s->dsmc.t_end);
+  if (s->disk.sigma_c_min_m >= s->disk.sigma_c_max_m)
+    return dg_error_set(DG_EINPUT, "%s: must be below disk.sigma_c_max_m",
+                        dg_scene_where(s, "disk.sigma_c_min_m"));
+  return DG_OK;
+}
+
+/* Keys that a scene needs whatever the command: the mixture and the gas, and the constant
+ * of the chosen restitution model. The SI estimator has its own ([disk]). */
+int dg_scene_require_theory(const struct dg_scene *s) {
+  int st;
+  if (s->mixture.distribution != DG_DIST_LIST && (st = dg_scene_require(s, "mixture.kmax")))
+    return st;
+  if ((st = dg_scene_require(s, "gas.T_g"))) return st;
+  if (s->collisions.model == DG_EPS_CONSTANT) return dg_scene_require(s, "collisions.epsilon");
+  return dg_scene_require(s, "collisions.akappa");
+}
+
+static void resolve_text(struct dg_scene *s) {
+  size_t n = 0, cap = sizeof s->resolved;
+  const char *last = "";
+  for (size_t i = 0; i < NKEYS && n < cap; i++) {
+    const struct key *k = &keys[i];
+    if (strcmp(k->section, last))
+      n += snprintf(s->resolved + n, cap - n, "%s[%s]\n", n ? "\n" : "", last = k->section);
+    if (n >= cap) break;
+    if (!s->key_line[i] && !k->def) continue; /* no value: not given, no default */
+    const void *field = (const char *)s + k->offset;
+    char v[DG_PATH_MAX];
+    switch (k->type) {
+    case T_DOUBLE: snprintf(v, sizeof v, "%.17g", *(const double *)field); break;
+    case T_INT: snprintf(v, sizeof v, "%d", *(const int *)field); break;
+    case T_ULONG: snprintf(v, sizeof v, "%lu", *(const unsigned long *)field); break;
+    case T_STRING: snprintf(v, sizeof v, "%s", (const char *)field); break;
+    case T_ENUM: snprintf(v, sizeof v, "%s", k->choices[*(const int *)field]); break;
+    case T_BOOL: snprintf(v, sizeof v, "%d", *(const int *)field); break;
+    }
+    n += snprintf(s->resolved + n, cap - n, "%s = %s\n", k->name, v);
+  }
+}
+
+int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *const *overrides) {
+  memset(s, 0, sizeof *s);
+  char why[512];
+  if (strlen(path) >= sizeof s->path)
+    return dg_error_set(DG_EINPUT, "%.64s...: scene path too long", path);
+  strcpy(s->path, path);
+  for (size_t i = 0; i < NKEYS; i++)
+    if (keys[i].def && set_value(s, &keys[i], keys[i].def, why, sizeof why))
+      return dg_error_set(DG_EFAIL, "internal: default of %s.%s: %s", keys[i].section,
+                          keys[i].name, why);
+
+  struct reader r = {.s = s};
+  if (!(r.f = fopen(path, "r")))
+    return dg_error_set(DG_EINPUT, "%s: cannot open scene: %s", path, strerror(errno));
+  int rc = ini_parse_stream(read_line, &r, on_key, &r);
+  fclose(r.f);
+  if (r.too_long)
+    return dg_error_set(DG_EINPUT, "%s:%d: line longer than %d characters", path, r.too_long,
+                        INI_MAX_LINE - 2);
+  if (r.status) return dg_error_set(r.status, "%s", r.error);
+  if (rc)
+    return dg_error_set(DG_EINPUT, "%s:%d: malformed line (expected [section] or key = value)",
+                        path, rc);
+
+  for (int i = 0; i < noverride; i++) {
+    const char *o = overrides[i], *dot = strchr(o, '.'), *eq = strchr(o, '=');
+    if (!dot || !eq || dot > eq)
+      return dg_error_set(DG_EINPUT, "command line: '%s': expected section.key=value", o);
+    char section[64], name[64];
+    size_t ls = dot - o, ln = eq - dot - 1;
+    if (ls >= sizeof section || ln >= sizeof name)
+      return dg_error_set(DG_EINPUT, "command line: '%s': name too long", o);
+    memcpy(section, o, ls), section[ls] = 0;
+    memcpy(name, dot + 1, ln), name[ln] = 0;
+    const struct key *k = find_key(section, name);
+    if (!k)
+      return dg_error_set(DG_EINPUT, "command line: %s.%s: unknown %s", section, name,
+                          section_known(section) ? "key" : "section");
+    if (set_value(s, k, eq + 1, why, sizeof why))
+      return dg_error_set(DG_EINPUT, "command line: %s.%s: %s", section, name, why);
+    s->key_line[k - keys] = -1;
+  }
+  int st = check_scene(s);
+  if (st) return st;
+  resolve_text(s);
+  return DG_OK;
+}
+
+void dg_scene_print_keys(FILE *f, const char *sections) {
+  const char *last = "";
+  for (size_t i = 0; i < NKEYS; i++) {
+    const struct key *k = &keys[i];
+    if (sections && !strstr(sections, k->section)) continue;
+    if (strcmp(k->section, last)) fprintf(f, "\n  [%s]\n", last = k->section);
+    fprintf(f, "    %-17s %s (default: %s)\n", k->name, k->help, k->def ? k->def : "none");
+  }
+}

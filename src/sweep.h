@@ -1,0 +1,87 @@
+/* sweep.h: sweep manifests, their expansion into a job table, and collection of results.
+ *
+ * A manifest is an INI file: a [sweep] section (engine, batch, description) and scene
+ * sections whose values may be
+ *   a single value          T_g_K = 300
+ *   a list                  chi_J_m2 = 0.002, 0.025        (numbers or words)
+ *   a linear range          T_g_K = 50:400:8               (FROM:TO:COUNT, ends included)
+ *   a logarithmic range     n_g_m3 = 1e10..1e16:7          (FROM..TO:COUNT, ends included)
+ * The points are the Cartesian product, the last key varying fastest. Each point has a
+ * stable run id: 16 hex digits of a 64-bit FNV-1a hash of the engine and every key=value of
+ * the point, sorted, so the id does not depend on the order of lines or on the other points.
+ *
+ * Work folder layout (one per manifest, sweeps/work/<name>/ by default):
+ *   base.ini            the keys with one value, as a scene
+ *   jobs.tsv            the job table: run_id, index, batch and the value of every swept key;
+ *                       written once per manifest content and never modified
+ *   points/<id>.tsv     one engine output per point, ending in "# point_done = <id>"; a file
+ *                       without that last line (truncated, or from a killed run) is redone
+ */
+#ifndef DG_SWEEP_H
+#define DG_SWEEP_H
+#include "dustgas.h"
+
+#define DG_SWEEP_KEY_MAX 96
+
+struct dg_sweep_key {
+  char key[DG_SWEEP_KEY_MAX]; /* "section.key" */
+  int line;                   /* line in the manifest */
+  int n;                      /* number of values, >= 1 */
+  char **value;               /* the values as text (ranges expanded with %.12g) */
+};
+
+struct dg_manifest {
+  char path[DG_PATH_MAX];
+  char name[128];             /* the file name without .ini */
+  char engine[16];            /* estimate | steady | evolve | dsmc */
+  int batch;                  /* points per job ([sweep] batch, default 64) */
+  char description[512];
+  int nkeys;
+  struct dg_sweep_key *keys;  /* every scene key, in manifest order */
+  long npoints;               /* product of the value counts */
+  unsigned long long hash;    /* of the engine, batch and every key's values */
+};
+
+/* Parse and check the syntax of a manifest: sections, [sweep] keys, lists and ranges.
+ * DG_EINPUT with "file:line: key: reason" on the first error. */
+int dg_manifest_load(struct dg_manifest *m, const char *path);
+/* Check every key and value against the scene key table, then every point as a whole
+ * (cross-key rules and the keys the engine requires), before anything runs. */
+int dg_manifest_validate(const struct dg_manifest *m);
+void dg_manifest_free(struct dg_manifest *m);
+/* Value index of each key for point `index` (0 <= index < npoints). */
+void dg_manifest_choice(const struct dg_manifest *m, long index, int *choice);
+/* The run id of point `index`: 16 hex digits and a NUL. */
+void dg_manifest_run_id(const struct dg_manifest *m, long index, char id[17]);
+/* Check a loaded scene against what `engine` needs (required keys). */
+int dg_sweep_engine_require(const char *engine, const struct dg_scene *s);
+
+/* Write dir/base.ini and dir/jobs.tsv (kept as it is when it already describes this
+ * manifest; replaced, with a note on stderr, when the manifest changed). */
+int dg_sweep_expand(const struct dg_manifest *m, const char *dir);
+
+/* The job table read back. */
+struct dg_jobs {
+  char name[128], engine[16];
+  char hash[17];
+  long n;                     /* points */
+  int nbatch;
+  int naxis;
+  char **axis;                /* swept keys, "section.key" */
+  char (*run_id)[17];
+  int *batch;
+  char **values;              /* values[p * naxis + a] */
+};
+int dg_jobs_read(struct dg_jobs *j, const char *dir);
+void dg_jobs_free(struct dg_jobs *j);
+
+/* Is `path` a complete point file for `run_id`? */
+int dg_sweep_point_done(const char *path, const char *run_id);
+/* Path of a point file: dir/points/<id>.tsv */
+void dg_sweep_point_path(char *buf, size_t n, const char *dir, const char *run_id);
+
+/* Gather every point of dir into one table: TSV at `tsv` and, if h5 is not NULL, HDF5
+ * (/columns/<name> datasets), both written atomically. DG_EFAIL if a point is missing. */
+int dg_sweep_collect(const char *dir, const char *tsv, const char *h5);
+
+#endif

@@ -1,0 +1,7 @@
+/* version.c: the build's git hash, compiled in by the Makefile (DG_VERSION). */
+#include "dustgas.h"
+
+#ifndef DG_VERSION
+#define DG_VERSION "unknown"
+#endif
+const char dg_version[] = DG_VERSION;
