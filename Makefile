@@ -7,13 +7,16 @@ SAN      ?=
 VERSION  := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
 PKGS     := gsl hdf5 inih
 PKGCFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-PKGLIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+# GSL calls its CBLAS through cblas_*: OpenBLAS instead of the reference gslcblas makes the
+# dense LU of the Newton solve (steady.c) about 10x faster.
+PKGLIBS   = $(patsubst -lgslcblas,-lopenblas,$(shell pkg-config --libs $(PKGS) 2>/dev/null))
 CFLAGS   ?= -O2 -march=x86-64-v2 -g
-CFLAGS   += -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic -fopenmp $(SAN) $(PKGCFLAGS)
+CFLAGS   += -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Wpedantic -fopenmp $(SAN) $(PKGCFLAGS)
 LDLIBS   += $(PKGLIBS) -lm
 LDFLAGS  += -fopenmp $(SAN)
 
-SRC      := $(filter-out src/main.c,$(wildcard src/*.c))
+EXCLUDE  ?=
+SRC      := $(filter-out src/main.c $(EXCLUDE),$(wildcard src/*.c))
 OBJ      := $(SRC:src/%.c=$(BUILD)/obj/%.o)
 TESTSRC  := $(wildcard tests/test_*.c)
 TESTBIN  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%)

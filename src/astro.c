@@ -76,7 +76,8 @@ struct astro_ctx {
   int visco;
   struct dg_restitution r;
   int have_r;
-  struct dg_mixture mx;      /* SI species arrays (visco) */
+  struct dg_mixture mx;      /* species arrays in reduced units (visco) */
+  double s_thermal;          /* visco: s of Eq. epsx at the thermal speed, last ctx_T1 */
 };
 
 static void ctx_free(struct astro_ctx *c) {
@@ -192,25 +193,34 @@ static int ctx_T1(struct astro_ctx *c, double sigma, double *T1, double *b, doub
     *T1 = *B * c->kTg;
     return DG_OK;
   }
-  /* Viscoelastic: EqT1 with b = b(T_1), on SI species arrays. */
+  /* Viscoelastic: EqT1 with b = b(T_1). The theory is called in reduced units (mass m_1,
+   * length sigma_1, energy k_B T_g, so time t0 = sigma_1 sqrt(m_1/(k_B T_g))): SI values
+   * such as 2 gamma_1 k_B T_g ~ 1e-25 J/s sit too close to the double range's ends for a
+   * solver that brackets in ln T. */
   const struct dg_material_params *mt = &c->s->material;
+  double t0 = sigma * sqrt(m1 / c->kTg), v0 = sigma / t0;
   for (int j = 0; j < c->K; j++) {
     double k = j + 1.0;
-    c->mx.n[j] = n1 * c->w[j];
-    c->mx.m[j] = k * m1;
-    c->mx.sigma[j] = sigma * cbrt(k);
-    c->mx.gamma[j] = dg_astro_gamma0(c->s->disk.drag, c->n_g, c->m_g, c->mx.sigma[j],
-                                     c->mx.m[j]) * sqrt(c->kTg);
+    c->mx.n[j] = n1 * c->w[j] * sigma * sigma * sigma;
+    c->mx.m[j] = k;
+    c->mx.sigma[j] = cbrt(k);
+    c->mx.gamma[j] = dg_astro_gamma0(c->s->disk.drag, c->n_g, c->m_g, sigma * cbrt(k), k * m1) *
+                     sqrt(c->kTg) * t0;
   }
-  c->mx.T_g = c->kTg;
+  c->mx.T_g = 1.0;
   /* kappa_11 = (3/2)^(3/2) Y sqrt(R_eff)/((1 - nu^2) m_eff), R_eff = sigma/4, m_eff = m1/2
-   * (NOTES.md 1.2); A kappa_11^(2/5) then carries units s^(1/5) m^(-1/5). */
+   * (NOTES.md 1.2); A kappa_11^(2/5) carries units (s/m)^(1/5), and v0^(1/5) makes it
+   * the reduced akappa. */
   double kappa = pow(1.5, 1.5) * mt->Y_Pa * sqrt(0.25 * sigma) / ((1.0 - mt->nu * mt->nu) * 0.5 * m1);
-  double akappa = mt->A_s * pow(kappa, 0.4);
-  int st = dg_steady_single(&c->mx, &c->r, akappa, T1);
+  double akappa = mt->A_s * pow(kappa, 0.4) * pow(v0, 0.2);
+  double T1r;
+  int st = dg_steady_single(&c->mx, &c->r, akappa, &T1r);
   if (st) return st;
-  *B = *T1 / c->kTg;
-  *b = dg_b_of_T1(&c->mx, &c->r, akappa, *T1);
+  *B = T1r;
+  *b = dg_b_of_T1(&c->mx, &c->r, akappa, T1r);
+  /* s of Eq. epsx at the thermal normal speed of a monomer pair, |v_n| ~ sqrt(2 T_1/m_eff) */
+  c->s_thermal = sqrt(akappa) * pow(4.0 * T1r, 0.05);
+  *T1 = T1r * c->kTg;
   return DG_OK;
 }
 
@@ -275,6 +285,7 @@ static int critical_size(struct astro_ctx *c, double lo, double hi, double *sc, 
 
 int dg_astro_estimate(const struct dg_scene *s, struct dg_astro_result *r) {
   struct astro_ctx c;
+  gsl_set_error_handler_off(); /* the library reports through status codes, never aborts */
   memset(r, 0, sizeof *r);
   int st = ctx_init(&c, s, &r->H_m);
   if (st) { ctx_free(&c); return st; }
@@ -292,6 +303,7 @@ int dg_astro_estimate(const struct dg_scene *s, struct dg_astro_result *r) {
   r->gamma1_s = r->gamma01 * sqrt(c.kTg);
   st = ctx_T1(&c, sigma, &r->T1_J, &r->b, &r->B);
   if (st) { ctx_free(&c); return st; }
+  r->s_thermal = c.visco ? c.s_thermal : NAN;
   r->xi01 = isfinite(r->b) ? 2.0 * r->gamma01 / r->b : 0.0;
   r->T1_K = r->T1_J / GSL_CONST_MKSA_BOLTZMANN;
   r->W_ad_J = dg_astro_wad(mt->chi_J_m2, mt->Y_Pa, mt->nu, sigma, sigma);

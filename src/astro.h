@@ -46,6 +46,8 @@ struct dg_astro_result {
   double f_stick_pair;
   double sigma_c_m;         /* critical diameter, NaN when none lies in the range */
   int sigma_c_status;       /* 0 found, -1 all bounce in the range, +1 all stick, 2 several */
+  double s_thermal;         /* viscoelastic: s of Eq. epsx at the monomers' thermal normal
+                               speed; above DG_SERIES_S_VALID the series is invalid */
   double H_m, r_AU;         /* MMSN: scale height and radius (NaN for a fixed disk) */
 };
 

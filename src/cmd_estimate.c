@@ -69,6 +69,7 @@ static int write_scalars(struct dg_h5 *h, const struct dg_scene *s,
   st |= put(h, "sigma_c_m", r->sigma_c_m);
   st |= put(h, "sigma_c_um", r->sigma_c_m * 1e6);
   st |= put(h, "sigma_c_status", r->sigma_c_status);
+  st |= put(h, "s_thermal", r->s_thermal);
   st |= put(h, "W_ad_pair_J", r->W_ad_pair_J);
   st |= put(h, "f_stick_pair", r->f_stick_pair);
   return st ? DG_EFAIL : DG_OK;
@@ -107,6 +108,11 @@ int dg_cmd_estimate(int argc, char **argv) {
     fprintf(stderr, "dustgas: %s\n", dg_error_message());
     return st;
   }
+  if (s.collisions.model == DG_EPS_VISCOELASTIC && s.collisions.visco == DG_VISCO_SERIES &&
+      r.s_thermal > DG_SERIES_S_VALID)
+    fprintf(stderr, "dustgas estimate: warning: s = %.3g at the thermal speed is beyond the "
+            "series' validity (s <= %g, NOTES.md 3); use collisions.viscoelastic = exact\n",
+            r.s_thermal, DG_SERIES_S_VALID);
   struct dg_h5 *h = NULL;
   if (a.out && (st = dg_h5_open(&h, a.out, "estimate", &s))) {
     fprintf(stderr, "dustgas: %s\n", dg_error_message());

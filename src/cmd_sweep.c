@@ -1,10 +1,234 @@
-/* cmd_sweep.c: placeholder until the sweep engine lands (owned by its helper). */
-#include "commands.h"
+/* cmd_sweep.c: `dustgas sweep`, the manifest machinery behind `make sweep` (sweep.h).
+ *
+ *   dustgas sweep check MANIFEST            validate only; print points and batches
+ *   dustgas sweep expand MANIFEST [-d DIR]  validate, write DIR/base.ini and DIR/jobs.tsv
+ *   dustgas sweep run DIR BATCH...          run the unfinished points of these batches
+ *   dustgas sweep todo DIR                  print the batches that have unfinished points
+ *   dustgas sweep collect DIR -o TSV [--h5 H5]  gather the points into one table
+ *   dustgas sweep all MANIFEST [-d DIR] [-o TSV] [--h5 H5]  all of it, serially
+ *
+ * A point runs in this process: the engine's subcommand function is called with
+ * stdout redirected to DIR/points/<id>.tsv.tmp.PID, a trailer "# point_status = S" and
+ * "# point_done = <id>" is appended, and the file is renamed into place. So a batch of many
+ * points costs one process start, and a point file is either complete or absent (or, if
+ * something outside truncates it, lacks the trailer and is redone). A point whose engine
+ * fails (status 1) is recorded with its status and not retried; the table shows it. */
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "commands.h"
+#include "sweep.h"
+
+static const struct {
+  const char *name;
+  int (*run)(int argc, char **argv);
+} engines[] = {
+    {"estimate", dg_cmd_estimate},
+    {"steady", dg_cmd_steady},
+    {"evolve", dg_cmd_evolve},
+    {"dsmc", dg_cmd_dsmc},
+};
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: dustgas sweep check MANIFEST\n"
+          "       dustgas sweep expand MANIFEST [-d DIR]\n"
+          "       dustgas sweep run DIR BATCH [BATCH ...]\n"
+          "       dustgas sweep todo DIR\n"
+          "       dustgas sweep collect DIR -o TABLE.tsv [--h5 TABLE.h5]\n"
+          "       dustgas sweep all MANIFEST [-d DIR] [-o TABLE.tsv] [--h5 TABLE.h5]\n\n"
+          "A manifest is an INI file: [sweep] engine = estimate|steady|evolve|dsmc,\n"
+          "batch = points per job (64), description = text; and scene sections whose\n"
+          "values may be lists (a, b, c), linear ranges FROM:TO:COUNT or logarithmic\n"
+          "ranges FROM..TO:COUNT. The points are the Cartesian product, each with a stable\n"
+          "run id (a hash of its keys and values). DIR defaults to sweeps/work/<name>.\n"
+          "make sweep drives this through sweeps/run.sh with GNU Parallel.\n");
+}
+
+static int fail(int st) {
+  fprintf(stderr, "dustgas sweep: %s\n", dg_error_message());
+  return st;
+}
+
+static int load(struct dg_manifest *m, const char *path) {
+  int st = dg_manifest_load(m, path);
+  if (st) return fail(st);
+  if ((st = dg_manifest_validate(m))) {
+    dg_manifest_free(m);
+    return fail(st);
+  }
+  return DG_OK;
+}
+
+static void default_dir(char *dir, size_t n, const struct dg_manifest *m, const char *given) {
+  if (given) snprintf(dir, n, "%s", given);
+  else snprintf(dir, n, "sweeps/work/%s", m->name);
+}
+
+/* Run one point: engine(argv) with stdout into the point file. */
+static int run_point(int (*engine)(int, char **), const char *name, const char *dir,
+                     const char *base, const struct dg_jobs *j, long p) {
+  char final[DG_PATH_MAX + 64], tmp[DG_PATH_MAX + 96];
+  dg_sweep_point_path(final, sizeof final, dir, j->run_id[p]);
+  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", final, (long)getpid());
+  int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) return dg_error_set(DG_EFAIL, "%s: cannot write: %s", tmp, strerror(errno));
+  int argc = 2 + j->naxis;
+  char **argv = malloc((size_t)(argc + 1) * sizeof *argv);
+  char **ov = malloc((size_t)(j->naxis + 1) * sizeof *ov);
+  int st = DG_OK;
+  if (!argv || !ov) { close(fd); free(argv); free(ov); return dg_error_set(DG_EFAIL, "out of memory"); }
+  argv[0] = (char *)name;
+  argv[1] = (char *)base;
+  for (int a = 0; a < j->naxis; a++) {
+    const char *v = j->values[p * j->naxis + a];
+    ov[a] = malloc(strlen(j->axis[a]) + strlen(v) + 2);
+    if (ov[a]) sprintf(ov[a], "%s=%s", j->axis[a], v);
+    argv[2 + a] = ov[a];
+  }
+  argv[argc] = NULL;
+  fflush(stdout);
+  int saved = dup(STDOUT_FILENO);
+  if (saved < 0 || dup2(fd, STDOUT_FILENO) < 0) {
+    st = dg_error_set(DG_EFAIL, "cannot redirect stdout: %s", strerror(errno));
+  } else {
+    int rc = engine(argc, argv);
+    /* the engine's own messages are on stderr; its status goes into the trailer */
+    printf("# point_status = %d\n# point_done = %s\n", rc, j->run_id[p]);
+    if (fflush(stdout) || ferror(stdout)) st = dg_error_set(DG_EFAIL, "%s: write failed", tmp);
+    clearerr(stdout);
+    dup2(saved, STDOUT_FILENO);
+  }
+  if (saved >= 0) close(saved);
+  if (close(fd)) st = dg_error_set(DG_EFAIL, "%s: write failed", tmp);
+  for (int a = 0; a < j->naxis; a++) free(ov[a]);
+  free(ov);
+  free(argv);
+  if (!st && rename(tmp, final)) st = dg_error_set(DG_EFAIL, "%s: %s", final, strerror(errno));
+  if (st) remove(tmp);
+  return st;
+}
+
+static int run_batches(const char *dir, int nb, char **batches, int all) {
+  struct dg_jobs j;
+  int st = dg_jobs_read(&j, dir);
+  if (st) return fail(st);
+  int e;
+  for (e = 0; e < (int)(sizeof engines / sizeof engines[0]); e++)
+    if (!strcmp(engines[e].name, j.engine)) break;
+  if (e == (int)(sizeof engines / sizeof engines[0])) {
+    dg_jobs_free(&j);
+    dg_error_set(DG_EINPUT, "%s/jobs.tsv: unknown engine '%s'", dir, j.engine);
+    return fail(DG_EINPUT);
+  }
+  char *want = calloc((size_t)j.nbatch + 1, 1);
+  if (!want) { dg_jobs_free(&j); return fail(dg_error_set(DG_EFAIL, "out of memory")); }
+  for (int i = 0; i < nb; i++) {
+    char *end;
+    long b = strtol(batches[i], &end, 10);
+    if (end == batches[i] || *end || b < 0 || b >= j.nbatch) {
+      free(want);
+      dg_jobs_free(&j);
+      dg_error_set(DG_EINPUT, "batch '%s' is not in 0..%d", batches[i], j.nbatch - 1);
+      return fail(DG_EINPUT);
+    }
+    want[b] = 1;
+  }
+  char base[DG_PATH_MAX + 16], path[DG_PATH_MAX + 64];
+  snprintf(base, sizeof base, "%s/base.ini", dir);
+  for (long p = 0; p < j.n && !st; p++) {
+    if (!all && !want[j.batch[p]]) continue;
+    dg_sweep_point_path(path, sizeof path, dir, j.run_id[p]);
+    if (dg_sweep_point_done(path, j.run_id[p])) continue;
+    st = run_point(engines[e].run, engines[e].name, dir, base, &j, p);
+  }
+  free(want);
+  dg_jobs_free(&j);
+  return st ? fail(st) : 0;
+}
+
+static int todo(const char *dir) {
+  struct dg_jobs j;
+  int st = dg_jobs_read(&j, dir);
+  if (st) return fail(st);
+  char path[DG_PATH_MAX + 64];
+  int last = -1;
+  for (long p = 0; p < j.n; p++) {
+    if (j.batch[p] == last) continue;
+    dg_sweep_point_path(path, sizeof path, dir, j.run_id[p]);
+    if (!dg_sweep_point_done(path, j.run_id[p])) printf("%d\n", last = j.batch[p]);
+  }
+  dg_jobs_free(&j);
+  return 0;
+}
+
+/* Options after the positional arguments: -d DIR, -o TSV, --h5 H5. */
+static int options(int argc, char **argv, int first, const char **d, const char **o,
+                   const char **h5) {
+  for (int i = first; i < argc; i++) {
+    const char **slot = !strcmp(argv[i], "-d") ? d : !strcmp(argv[i], "-o") ? o
+                        : !strcmp(argv[i], "--h5") ? h5 : NULL;
+    if (!slot || i + 1 >= argc) {
+      fprintf(stderr, "dustgas sweep: unexpected '%s' (try dustgas sweep --help)\n", argv[i]);
+      return DG_EINPUT;
+    }
+    *slot = argv[++i];
+  }
+  return DG_OK;
+}
 
 int dg_cmd_sweep(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "dustgas sweep: not built yet\n");
-  return DG_EFAIL;
+  if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+    usage(stdout);
+    return 0;
+  }
+  if (argc < 3) {
+    usage(stderr);
+    return DG_EINPUT;
+  }
+  const char *verb = argv[1], *d = NULL, *o = NULL, *h5 = NULL;
+  struct dg_manifest m;
+  char dir[DG_PATH_MAX];
+  int st;
+  if (!strcmp(verb, "check") || !strcmp(verb, "expand") || !strcmp(verb, "all")) {
+    if ((st = options(argc, argv, 3, &d, &o, &h5))) return st;
+    if ((st = load(&m, argv[2]))) return st;
+    default_dir(dir, sizeof dir, &m, d);
+    long nb = (m.npoints + m.batch - 1) / m.batch;
+    if (!strcmp(verb, "check")) {
+      printf("# name = %s\n# engine = %s\n# points = %ld\n# batches = %ld\n", m.name, m.engine,
+             m.npoints, nb);
+      dg_manifest_free(&m);
+      return 0;
+    }
+    st = dg_sweep_expand(&m, dir);
+    dg_manifest_free(&m);
+    if (st) return fail(st);
+    if (!strcmp(verb, "expand")) {
+      printf("# dir = %s\n# batches = %ld\n", dir, nb);
+      return 0;
+    }
+    if ((st = run_batches(dir, 0, NULL, 1))) return st;
+    char tsv[DG_PATH_MAX + 16];
+    if (!o) snprintf(tsv, sizeof tsv, "%s/table.tsv", dir), o = tsv;
+    if ((st = dg_sweep_collect(dir, o, h5))) return fail(st);
+    return 0;
+  }
+  if (!strcmp(verb, "run")) return run_batches(argv[2], argc - 3, argv + 3, 0);
+  if (!strcmp(verb, "todo")) return todo(argv[2]);
+  if (!strcmp(verb, "collect")) {
+    if ((st = options(argc, argv, 3, &d, &o, &h5))) return st;
+    if (!o) {
+      fprintf(stderr, "dustgas sweep collect: -o TABLE.tsv is required\n");
+      return DG_EINPUT;
+    }
+    if ((st = dg_sweep_collect(argv[2], o, h5))) return fail(st);
+    return 0;
+  }
+  fprintf(stderr, "dustgas sweep: unknown action '%s' (try dustgas sweep --help)\n", verb);
+  return DG_EINPUT;
 }

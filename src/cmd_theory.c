@@ -22,9 +22,9 @@ static int setup(int argc, char **argv, const char *help, const char *sections,
     dg_args_help(argv[0], help, sections);
     return -1;
   }
-  if (st || (st = dg_args_scene(a, s)) || (st = dg_scene_require_theory(s)) ||
-      (st = dg_mixture_create(mx, s))) {
-    if (st != -1 && dg_error_message()[0]) fprintf(stderr, "dustgas %s: %s\n", argv[0], dg_error_message());
+  if (!st && (st = dg_args_scene(a, s))) return st; /* dg_args_scene printed the message */
+  if (st || (st = dg_scene_require_theory(s)) || (st = dg_mixture_create(mx, s))) {
+    fprintf(stderr, "dustgas %s: %s\n", argv[0], dg_error_message());
     return st;
   }
   if ((st = dg_restitution_create(r, s))) {
@@ -204,8 +204,9 @@ int dg_cmd_eps(int argc, char **argv) {
                  "collisions");
     return 0;
   }
-  if (st || (st = dg_args_scene(&a, &s)) || (st = dg_scene_require(&s, "collisions.akappa"))) {
-    if (st) fprintf(stderr, "dustgas eps: %s\n", dg_error_message());
+  if (!st && (st = dg_args_scene(&a, &s))) return st;
+  if (st || (st = dg_scene_require(&s, "collisions.akappa"))) {
+    fprintf(stderr, "dustgas eps: %s\n", dg_error_message());
     return st;
   }
   if (!(s.collisions.akappa > 0)) {

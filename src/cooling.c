@@ -28,9 +28,13 @@ static const double C_XI = 8.0 / 3.0 * 2.5066282746310002; /* (8/3) sqrt(2 pi) *
 static inline double pair_Q(const struct dg_restitution *r, double pre, double meff, double mk,
                             double mi, double sak, double G, double Tk, double Ti, double *dQk,
                             double *dQi) {
-  double s2 = Tk / mk + Ti / mi, s = sqrt(s2), F[2], dF[2];
-  double q = sak > 0 ? sak * exp(0.05 * log(G * 2 * s2)) : 0;
-  r->moments(r, q, F, dF);
+  double s2 = Tk / mk + Ti / mi, s = sqrt(s2), F[2], dF[2], q = 0;
+  if (r->varies) {
+    q = sak > 0 ? sak * exp(0.05 * log(G * 2 * s2)) : 0;
+    r->moments(r, q, F, dF);
+  } else { /* constant eps: no call in the inner loop */
+    F[0] = 1 + r->epsilon, F[1] = F[0] * F[0], dF[0] = dF[1] = 0;
+  }
   double Q = pre * s * (Tk * F[0] - 0.5 * meff * s2 * F[1]);
   if (dQk) {
     double dq = q / (20 * s2); /* dq/ds2 */

@@ -101,6 +101,10 @@ struct dg_dsmc {
   uint64_t *coll_species;/* collisions each species took part in (a grain's count) */
   uint64_t *coll_pairs;  /* K x K, i <= k, when opt.pair_counts */
   struct dg_dsmc_thread *thr;
+  uint64_t nchunk;       /* fixed chunks of the passes over all grains */
+  int *ch_sp;            /* chunk species */
+  uint64_t *ch_lo;       /* chunk first grain */
+  double *ch_f;          /* per chunk: sum v^2, sum v^4, largest speed */
 };
 
 /* Build the system: species from `mx`, restitution `r` (kept by pointer: it must outlive the
@@ -128,6 +132,9 @@ void dg_dsmc_measure(struct dg_dsmc *d, double *T, double *a2);
 
 /* Bring every grain to the current time (exact thermostat) and restart the time stamps. */
 void dg_dsmc_sync(struct dg_dsmc *d);
+
+/* Rebuild the pair table and the candidate rate from the bounds vmax (after a restart). */
+int dg_dsmc_rebuild(struct dg_dsmc *d);
 
 /* Memory held, and bytes per grain of it (grain store + everything else divided by N). */
 double dg_dsmc_bytes(const struct dg_dsmc *d);

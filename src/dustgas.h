@@ -182,6 +182,7 @@ void dg_mixture_free(struct dg_mixture *mx);
 struct dg_restitution {
   const char *name;
   double epsilon;        /* constant model only */
+  int varies;            /* 1 when eps depends on s (viscoelastic), 0 for constant */
   double (*eps)(const struct dg_restitution *r, double s);
   void (*moments)(const struct dg_restitution *r, double q, double F[2], double dF[2]);
   void *table;           /* exact model: the tabulated eps(s) */

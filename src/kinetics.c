@@ -70,17 +70,23 @@ int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r, doubl
   if (which < 0) return dg_error_set(DG_EINPUT, "evolve.stepper: unknown '%s'", p->stepper);
   struct ctx c = {mx, r, akappa};
   gsl_odeiv2_system sys = {rhs, steppers[which].implicit ? jac : NULL, (size_t)K, &c};
-  double h0 = 1e-6 * (t[nt - 1] > 0 ? t[nt - 1] : 1);
+  double *y = calloc(K, sizeof *y), *f = calloc(K, sizeof *f);
+  if (!y || !f) {
+    free(y), free(f);
+    return dg_error_set(DG_EFAIL, "out of memory for %d species", K);
+  }
+  for (int k = 0; k < K; k++) y[k] = T[k] = p->T0;
+  /* first step: a thousandth of the fastest relaxation time at T0 */
+  double rate = max_rate(&c, y, f);
+  for (int k = 0; k < K; k++) rate = fmax(rate, 2 * mx->gamma[k]);
+  double h0 = fmin(1e-3 * t[nt - 1], rate > 0 ? 1e-3 / rate : 1e-3 * t[nt - 1]);
   gsl_odeiv2_driver *d =
       gsl_odeiv2_driver_alloc_y_new(&sys, *steppers[which].type, h0, p->atol, p->rtol);
-  double *y = malloc(K * sizeof *y), *f = malloc(K * sizeof *f);
-  if (!d || !y || !f) {
-    if (d) gsl_odeiv2_driver_free(d);
+  if (!d) {
     free(y), free(f);
     return dg_error_set(DG_EFAIL, "out of memory for %d species", K);
   }
   gsl_set_error_handler_off();
-  for (int k = 0; k < K; k++) y[k] = T[k] = p->T0;
   double tt = t[0];
   int st = DG_OK, j = 1;
   *nt_done = 1;

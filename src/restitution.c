@@ -281,11 +281,13 @@ int dg_restitution_create(struct dg_restitution *r, const struct dg_scene *s) {
     return DG_OK;
   }
   if (s->collisions.visco == DG_VISCO_SERIES) {
+    r->varies = 1;
     r->name = "viscoelastic series";
     r->eps = eps_series;
     r->moments = moments_series;
     return DG_OK;
   }
+  r->varies = 1;
   r->name = "viscoelastic exact";
   r->eps = eps_exact;
   r->moments = moments_exact;

@@ -13,6 +13,10 @@
 
 #include "dustgas.h"
 
+/* OpenBLAS (linked in place of gslcblas, see Makefile) spins its threads while waiting; on a
+ * shared 2-core machine one thread is faster for K up to a few thousand. */
+void openblas_set_num_threads(int);
+
 /* Eq. x. The printed closed form (Eq. x2) fails for b > 2.598 and loses digits for small b
  * (NOTES.md 1.4), so solve x^2 (x + b) = b in u = ln x instead:
  *   g(u) = 2u + log1p(e^u / b) = 0.
@@ -22,6 +26,7 @@
  * operation is relative, so this holds from b = 1e-300 to b = inf (x = 1). */
 double dg_cubic_root(double b) {
   if (!(b > 0)) return b == 0 ? 0 : NAN;
+  if (isinf(b)) return 1;
   double u = 0;
   for (int it = 0; it < 200; it++) {
     double x = exp(u), r = x / b;
@@ -30,7 +35,12 @@ double dg_cubic_root(double b) {
     if (!(un < u)) break;
     u = un;
   }
-  return exp(u);
+  /* g has an absolute rounding error of a few ulp of |2u| (|u| up to ~9 at b = 1e-12), so
+   * polish with Newton on f(x) = x^2 (x + b) - b, whose rounding error is ~1e-16 b and hence
+   * a relative error ~1e-16 in x for every b. */
+  double x = exp(u);
+  for (int it = 0; it < 2; it++) x -= fma(x * x, x + b, -b) / (x * (3 * x + 2 * b));
+  return x;
 }
 
 /* Eq. x2 as printed, for comparison (NaN for b > sqrt(27/4)). */
@@ -70,11 +80,16 @@ static double single_phi(double u, void *p) {
          log(2 * c->mx->gamma[0] * Tg * -expm1(u));
 }
 
+/* Elastic grains (eps = 1, or viscoelastic with akappa = 0) do not cool: T_k = T_g. */
+static int elastic(const struct dg_restitution *r, double akappa) {
+  return r->varies ? akappa == 0 : r->epsilon == 1;
+}
+
 int dg_steady_single(const struct dg_mixture *mx, const struct dg_restitution *r,
                      double akappa, double *T1) {
   struct single_ctx c = {mx, r, akappa};
-  if (!(cooling_monomer(mx, r, akappa, mx->T_g) > 0)) /* elastic: no cooling at all */
-    return *T1 = mx->T_g, DG_OK;
+  gsl_set_error_handler_off();
+  if (elastic(r, akappa)) return *T1 = mx->T_g, DG_OK;
   if (!(mx->gamma[0] > 0))
     return dg_error_set(DG_EINPUT, "no steady state without gas drag (gas.gamma01 = 0)");
   double hi = -1e-300, lo = -1;
@@ -119,7 +134,12 @@ int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r, 
     st = dg_error_set(DG_EFAIL, "out of memory for the %d x %d Jacobian", K, K);
     goto done;
   }
+  openblas_set_num_threads(1);
   for (int k = 0; k < K; k++) T[k] = T1;
+  if (elastic(r, akappa)) { /* exact solution; Newton would only chase round-off */
+    *iterations = 0, *residual = 0;
+    goto done;
+  }
   double rn = 0;
   int it;
   dg_sys_rhs(mx, r, akappa, T, F, J);

@@ -6,6 +6,7 @@
  *   a list                  chi_J_m2 = 0.002, 0.025        (numbers or words)
  *   a linear range          T_g_K = 50:400:8               (FROM:TO:COUNT, ends included)
  *   a logarithmic range     n_g_m3 = 1e10..1e16:7          (FROM..TO:COUNT, ends included)
+ *   a quoted value          species = "1-10,100"           (one value, taken literally)
  * The points are the Cartesian product, the last key varying fastest. Each point has a
  * stable run id: 16 hex digits of a 64-bit FNV-1a hash of the engine and every key=value of
  * the point, sorted, so the id does not depend on the order of lines or on the other points.

@@ -1,0 +1,777 @@
+/* sweep.c: manifests (parse, validate, expand into an immutable job table) and collection
+ * of the per-point outputs into one table (sweep.h). */
+#include "sweep.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include "astro.h"
+
+static const char *const engines[] = {"estimate", "steady", "evolve", "dsmc", NULL};
+
+/* ---- small helpers ---------------------------------------------------------------------- */
+static char *trim(char *s) {
+  while (isspace((unsigned char)*s)) s++;
+  char *e = s + strlen(s);
+  while (e > s && isspace((unsigned char)e[-1])) *--e = 0;
+  return s;
+}
+
+static int parse_double(const char *t, double *v) {
+  char *end;
+  errno = 0;
+  *v = strtod(t, &end);
+  return end != t && !*end && errno != ERANGE && isfinite(*v);
+}
+
+static unsigned long long fnv(unsigned long long h, const char *s) {
+  for (; *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211ULL;
+  return (h ^ 0xff) * 1099511628211ULL; /* separator, so "ab"+"c" != "a"+"bc" */
+}
+#define FNV0 14695981039346656037ULL
+
+static char *xstrdup(const char *s) {
+  char *d = malloc(strlen(s) + 1);
+  if (d) strcpy(d, s);
+  return d;
+}
+
+static int push_value(struct dg_sweep_key *k, const char *v) {
+  char **nv = realloc(k->value, (size_t)(k->n + 1) * sizeof *nv);
+  if (!nv) return -1;
+  k->value = nv;
+  if (!(k->value[k->n] = xstrdup(v))) return -1;
+  k->n++;
+  return 0;
+}
+
+/* Expand one manifest value into k->value[]. On error, write the reason to why. */
+static int parse_values(struct dg_sweep_key *k, char *text, char *why, size_t nwhy) {
+  text = trim(text);
+  if (!*text) return snprintf(why, nwhy, "empty value"), -1;
+  size_t len = strlen(text);
+  if (text[0] == '"') { /* "a, b:c": one value, taken literally */
+    if (len < 3 || text[len - 1] != '"')
+      return snprintf(why, nwhy, "unterminated or empty quoted value"), -1;
+    text[len - 1] = 0;
+    if (push_value(k, text + 1)) return snprintf(why, nwhy, "out of memory"), -1;
+  } else if (strchr(text, ',')) {
+    /* strtok_r skips empty fields, so count commas first to catch "1,,2" and "1," */
+    int commas = 0;
+    for (char *p = text; *p; p++) commas += *p == ',';
+    char *save = NULL;
+    for (char *p = text;; p = NULL) {
+      char *tok = strtok_r(p, ",", &save);
+      if (!tok) break;
+      tok = trim(tok);
+      if (!*tok) return snprintf(why, nwhy, "empty element in the list"), -1;
+      if (strchr(tok, ':')) return snprintf(why, nwhy, "a list element cannot be a range"), -1;
+      if (push_value(k, tok)) return snprintf(why, nwhy, "out of memory"), -1;
+    }
+    if (commas + 1 != k->n) return snprintf(why, nwhy, "empty element in the list"), -1;
+  } else if (strchr(text, ':')) {
+    int logr = strstr(text, "..") != NULL;
+    char a[128], b[128], c[128];
+    char *colon = strrchr(text, ':');
+    size_t la;
+    const char *sep = logr ? strstr(text, "..") : strchr(text, ':');
+    if (colon == sep || (size_t)(colon - text) >= sizeof a)
+      return snprintf(why, nwhy, "'%s' is not a range FROM:TO:COUNT or FROM..TO:COUNT", text),
+             -1;
+    la = (size_t)(sep - text);
+    memcpy(a, text, la), a[la] = 0;
+    const char *bs = sep + (logr ? 2 : 1);
+    memcpy(b, bs, (size_t)(colon - bs)), b[colon - bs] = 0;
+    snprintf(c, sizeof c, "%s", colon + 1);
+    double lo, hi, cnt;
+    if (!parse_double(trim(a), &lo) || !parse_double(trim(b), &hi) ||
+        !parse_double(trim(c), &cnt) || strchr(b, ':'))
+      return snprintf(why, nwhy, "'%s' is not a range FROM:TO:COUNT or FROM..TO:COUNT "
+                      "with finite numbers", text), -1;
+    if (cnt != floor(cnt) || cnt < 0 || cnt > 1e7)
+      return snprintf(why, nwhy, "range count '%s' is not a whole number of points", trim(c)), -1;
+    if (cnt == 0) return snprintf(why, nwhy, "range '%s' has zero points", text), -1;
+    if (logr && (lo <= 0 || hi <= 0))
+      return snprintf(why, nwhy, "logarithmic range '%s' needs positive ends", text), -1;
+    if (cnt == 1 && lo != hi)
+      return snprintf(why, nwhy, "range '%s' of one point needs FROM = TO", text), -1;
+    for (long i = 0; i < (long)cnt; i++) {
+      double t = cnt > 1 ? (double)i / (cnt - 1) : 0, v;
+      if (i == 0) v = lo;
+      else if (i == (long)cnt - 1) v = hi;
+      else v = logr ? exp(log(lo) + (log(hi) - log(lo)) * t) : lo + (hi - lo) * t;
+      char buf[64];
+      snprintf(buf, sizeof buf, "%.12g", v);
+      if (push_value(k, buf)) return snprintf(why, nwhy, "out of memory"), -1;
+    }
+  } else if (push_value(k, text)) {
+    return snprintf(why, nwhy, "out of memory"), -1;
+  }
+  for (int i = 0; i < k->n; i++)
+    for (int j = 0; j < i; j++)
+      if (!strcmp(k->value[i], k->value[j]))
+        return snprintf(why, nwhy, "value '%s' appears twice", k->value[i]), -1;
+  return 0;
+}
+
+/* ---- loading ---------------------------------------------------------------------------- */
+void dg_manifest_free(struct dg_manifest *m) {
+  for (int i = 0; i < m->nkeys; i++) {
+    for (int j = 0; j < m->keys[i].n; j++) free(m->keys[i].value[j]);
+    free(m->keys[i].value);
+  }
+  free(m->keys);
+  m->keys = NULL;
+  m->nkeys = 0;
+}
+
+static int sweep_key(struct dg_manifest *m, const char *name, char *value, int line,
+                     int *seen) {
+  value = trim(value);
+  static const char *const names[] = {"engine", "batch", "description", NULL};
+  int i;
+  for (i = 0; names[i] && strcmp(names[i], name); i++) {}
+  if (!names[i])
+    return dg_error_set(DG_EINPUT, "%s:%d: sweep.%s: unknown key (known: engine, batch, "
+                        "description)", m->path, line, name);
+  if (seen[i])
+    return dg_error_set(DG_EINPUT, "%s:%d: sweep.%s: given twice (first at line %d)", m->path,
+                        line, name, seen[i]);
+  seen[i] = line;
+  if (i == 0) {
+    int e;
+    for (e = 0; engines[e] && strcmp(engines[e], value); e++) {}
+    if (!engines[e])
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.engine: '%s' is not one of: estimate "
+                          "steady evolve dsmc", m->path, line, value);
+    snprintf(m->engine, sizeof m->engine, "%s", value);
+  } else if (i == 1) {
+    double v;
+    if (!parse_double(value, &v) || v != floor(v) || v < 1 || v > 1e6)
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.batch: '%s' is not a whole number >= 1",
+                          m->path, line, value);
+    m->batch = (int)v;
+  } else {
+    snprintf(m->description, sizeof m->description, "%s", value);
+  }
+  return DG_OK;
+}
+
+int dg_manifest_load(struct dg_manifest *m, const char *path) {
+  memset(m, 0, sizeof *m);
+  m->batch = 64;
+  if (strlen(path) >= sizeof m->path)
+    return dg_error_set(DG_EINPUT, "%.64s...: manifest path too long", path);
+  strcpy(m->path, path);
+  const char *base = strrchr(path, '/');
+  base = base ? base + 1 : path;
+  if (strlen(base) >= sizeof m->name)
+    return dg_error_set(DG_EINPUT, "%s: manifest file name too long", path);
+  memcpy(m->name, base, strlen(base) + 1);
+  char *dot = strrchr(m->name, '.');
+  if (dot && !strcmp(dot, ".ini")) *dot = 0;
+  for (char *p = m->name; *p; p++)
+    if (!isalnum((unsigned char)*p) && *p != '-' && *p != '_')
+      return dg_error_set(DG_EINPUT, "%s: the manifest name '%s' may hold only letters, "
+                          "digits, '-' and '_'", path, m->name);
+
+  FILE *f = fopen(path, "r");
+  if (!f) return dg_error_set(DG_EINPUT, "%s: cannot open manifest: %s", path, strerror(errno));
+  char buf[4096], section[64] = "";
+  int line = 0, st = DG_OK, seen[3] = {0}, sweep_line = 0;
+  while (fgets(buf, sizeof buf, f)) {
+    line++;
+    size_t len = strlen(buf);
+    if (len == sizeof buf - 1 && buf[len - 1] != '\n') {
+      st = dg_error_set(DG_EINPUT, "%s:%d: line longer than %zu characters", path, line,
+                        sizeof buf - 2);
+      break;
+    }
+    /* comments: a line starting with ; or #, or " ;" / " #" later in the line */
+    for (char *p = buf; *p; p++)
+      if ((*p == ';' || *p == '#') && (p == buf || isspace((unsigned char)p[-1]))) {
+        *p = 0;
+        break;
+      }
+    char *t = trim(buf);
+    if (!*t) continue;
+    if (*t == '[') {
+      char *close = strchr(t, ']');
+      if (!close || close[1]) {
+        st = dg_error_set(DG_EINPUT, "%s:%d: malformed section header", path, line);
+        break;
+      }
+      *close = 0;
+      snprintf(section, sizeof section, "%s", trim(t + 1));
+      if (!strcmp(section, "sweep")) sweep_line = line;
+      continue;
+    }
+    char *eq = strchr(t, '=');
+    if (!eq) {
+      st = dg_error_set(DG_EINPUT, "%s:%d: malformed line (expected [section] or key = value)",
+                        path, line);
+      break;
+    }
+    *eq = 0;
+    char *name = trim(t), *value = eq + 1;
+    if (!*section) {
+      st = dg_error_set(DG_EINPUT, "%s:%d: %s: key outside any section", path, line, name);
+      break;
+    }
+    if (!strcmp(section, "sweep")) {
+      if ((st = sweep_key(m, name, value, line, seen))) break;
+      continue;
+    }
+    char key[DG_SWEEP_KEY_MAX];
+    if (snprintf(key, sizeof key, "%s.%s", section, name) >= (int)sizeof key) {
+      st = dg_error_set(DG_EINPUT, "%s:%d: %s.%s: name too long", path, line, section, name);
+      break;
+    }
+    for (int i = 0; i < m->nkeys && !st; i++)
+      if (!strcmp(m->keys[i].key, key))
+        st = dg_error_set(DG_EINPUT, "%s:%d: %s: given twice (first at line %d)", path, line,
+                          key, m->keys[i].line);
+    if (st) break;
+    struct dg_sweep_key *nk = realloc(m->keys, (size_t)(m->nkeys + 1) * sizeof *nk);
+    if (!nk) { st = dg_error_set(DG_EFAIL, "out of memory"); break; }
+    m->keys = nk;
+    struct dg_sweep_key *k = &m->keys[m->nkeys++];
+    memset(k, 0, sizeof *k);
+    snprintf(k->key, sizeof k->key, "%s", key);
+    k->line = line;
+    char why[512];
+    if (parse_values(k, value, why, sizeof why)) {
+      st = dg_error_set(DG_EINPUT, "%s:%d: %s: %s", path, line, key, why);
+      break;
+    }
+  }
+  fclose(f);
+  if (!st && !m->engine[0])
+    st = dg_error_set(DG_EINPUT, "%s:%d: sweep.engine: required key missing (estimate, "
+                      "steady, evolve or dsmc)", path, sweep_line ? sweep_line : 1);
+  if (!st && m->nkeys == 0)
+    st = dg_error_set(DG_EINPUT, "%s: no scene keys: nothing to sweep", path);
+  if (st) {
+    dg_manifest_free(m);
+    return st;
+  }
+  m->npoints = 1;
+  for (int i = 0; i < m->nkeys; i++) {
+    if (m->npoints > 100000000L / m->keys[i].n) {
+      dg_manifest_free(m);
+      return dg_error_set(DG_EINPUT, "%s:%d: %s: more than 1e8 points in all", path,
+                          m->keys[i].line, m->keys[i].key);
+    }
+    m->npoints *= m->keys[i].n;
+  }
+  unsigned long long h = fnv(FNV0, m->engine);
+  char b[32];
+  snprintf(b, sizeof b, "%d", m->batch);
+  h = fnv(h, b);
+  for (int i = 0; i < m->nkeys; i++) {
+    h = fnv(h, m->keys[i].key);
+    for (int j = 0; j < m->keys[i].n; j++) h = fnv(h, m->keys[i].value[j]);
+  }
+  m->hash = h;
+  return DG_OK;
+}
+
+/* ---- points ----------------------------------------------------------------------------- */
+void dg_manifest_choice(const struct dg_manifest *m, long index, int *choice) {
+  for (int i = m->nkeys - 1; i >= 0; i--) {
+    choice[i] = (int)(index % m->keys[i].n);
+    index /= m->keys[i].n;
+  }
+}
+
+static int cmp_str(const void *a, const void *b) {
+  return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+void dg_manifest_run_id(const struct dg_manifest *m, long index, char id[17]) {
+  int *choice = malloc((size_t)m->nkeys * sizeof *choice);
+  char **kv = malloc((size_t)m->nkeys * sizeof *kv);
+  unsigned long long h = fnv(FNV0, m->engine);
+  if (!choice || !kv) { free(choice); free(kv); snprintf(id, 17, "%016llx", 0ULL); return; }
+  dg_manifest_choice(m, index, choice);
+  for (int i = 0; i < m->nkeys; i++) {
+    const char *v = m->keys[i].value[choice[i]];
+    kv[i] = malloc(strlen(m->keys[i].key) + strlen(v) + 2);
+    if (kv[i]) sprintf(kv[i], "%s=%s", m->keys[i].key, v);
+    else kv[i] = xstrdup("");
+  }
+  qsort(kv, (size_t)m->nkeys, sizeof *kv, cmp_str);
+  for (int i = 0; i < m->nkeys; i++) {
+    h = fnv(h, kv[i] ? kv[i] : "");
+    free(kv[i]);
+  }
+  free(kv);
+  free(choice);
+  snprintf(id, 17, "%016llx", h);
+}
+
+int dg_sweep_engine_require(const char *engine, const struct dg_scene *s) {
+  if (!strcmp(engine, "estimate")) return dg_astro_require(s);
+  int st = dg_scene_require_theory(s);
+  if (!st && !strcmp(engine, "dsmc")) st = dg_scene_require(s, "dsmc.N1");
+  return st;
+}
+
+/* A scene error for overrides reads "command line: section.key: reason"; say instead where
+ * the key is in the manifest. */
+static int blame(const struct dg_manifest *m, const char *what) {
+  const char *msg = dg_error_message();
+  char copy[2048];
+  snprintf(copy, sizeof copy, "%s", msg);
+  for (int i = 0; i < m->nkeys; i++) {
+    char pat[DG_SWEEP_KEY_MAX + 4];
+    snprintf(pat, sizeof pat, "%s: ", m->keys[i].key);
+    const char *p = strstr(copy, pat);
+    if (p)
+      return dg_error_set(DG_EINPUT, "%s:%d: %s: %s%s", m->path, m->keys[i].line,
+                          m->keys[i].key, p + strlen(pat), what);
+  }
+  const char *p = strstr(copy, "command line: ");
+  return dg_error_set(DG_EINPUT, "%s: %s%s", m->path, p ? p + 14 : copy, what);
+}
+
+int dg_manifest_validate(const struct dg_manifest *m) {
+  struct dg_scene *s = malloc(sizeof *s);
+  char **ov = malloc((size_t)m->nkeys * sizeof *ov);
+  int *choice = malloc((size_t)m->nkeys * sizeof *choice);
+  int st = DG_OK;
+  if (!s || !ov || !choice) { st = dg_error_set(DG_EFAIL, "out of memory"); goto done; }
+  for (int i = 0; i < m->nkeys; i++) ov[i] = NULL;
+  /* each value on its own, so that an error names the line it is on */
+  for (int i = 0; i < m->nkeys && !st; i++)
+    for (int j = 0; j < m->keys[i].n && !st; j++) {
+      char buf[DG_SWEEP_KEY_MAX + 1100];
+      snprintf(buf, sizeof buf, "%s=%s", m->keys[i].key, m->keys[i].value[j]);
+      char *one = buf;
+      if (dg_scene_load(s, "/dev/null", 1, &one)) st = blame(m, "");
+    }
+  if (st) goto done;
+  /* then every point: rules that involve several keys, and the keys the engine needs */
+  for (int i = 0; i < m->nkeys; i++) {
+    ov[i] = malloc(DG_SWEEP_KEY_MAX + 1100);
+    if (!ov[i]) { st = dg_error_set(DG_EFAIL, "out of memory"); goto done; }
+  }
+  for (long p = 0; p < m->npoints && !st; p++) {
+    dg_manifest_choice(m, p, choice);
+    for (int i = 0; i < m->nkeys; i++)
+      snprintf(ov[i], DG_SWEEP_KEY_MAX + 1100, "%s=%s", m->keys[i].key,
+               m->keys[i].value[choice[i]]);
+    char what[64];
+    snprintf(what, sizeof what, " (at point %ld)", p);
+    if (dg_scene_load(s, "/dev/null", m->nkeys, ov)) st = blame(m, what);
+    else if (dg_sweep_engine_require(m->engine, s)) st = blame(m, " (engine needs it)");
+  }
+done:
+  if (ov)
+    for (int i = 0; i < m->nkeys; i++) free(ov[i]);
+  free(ov);
+  free(choice);
+  free(s);
+  return st;
+}
+
+/* ---- expansion -------------------------------------------------------------------------- */
+static int mkdir_p(const char *dir) {
+  char tmp[DG_PATH_MAX + 64];
+  if (strlen(dir) >= sizeof tmp) return errno = ENAMETOOLONG, -1;
+  memcpy(tmp, dir, strlen(dir) + 1);
+  for (char *p = tmp + 1; *p; p++)
+    if (*p == '/') {
+      *p = 0;
+      if (mkdir(tmp, 0777) && errno != EEXIST) return -1;
+      *p = '/';
+    }
+  return mkdir(tmp, 0777) && errno != EEXIST ? -1 : 0;
+}
+
+/* The manifest hash recorded in an existing jobs.tsv, or "" */
+static void jobs_hash(const char *path, char hash[17]) {
+  hash[0] = 0;
+  FILE *f = fopen(path, "r");
+  if (!f) return;
+  char line[512];
+  while (fgets(line, sizeof line, f) && line[0] == '#')
+    if (sscanf(line, "# manifest_hash = %16s", hash) == 1) break;
+  fclose(f);
+}
+
+int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
+  char path[DG_PATH_MAX + 64], hash[17], have[17];
+  snprintf(hash, sizeof hash, "%016llx", m->hash);
+  snprintf(path, sizeof path, "%s/points", dir);
+  if (mkdir_p(path))
+    return dg_error_set(DG_EFAIL, "%s: cannot create: %s", path, strerror(errno));
+
+  struct dg_atomic a;
+  snprintf(path, sizeof path, "%s/base.ini", dir);
+  if (dg_atomic_open(&a, path)) return DG_EFAIL;
+  fprintf(a.f, "; written by dustgas sweep from %s: the keys with one value\n", m->path);
+  const char *last = "";
+  size_t lastlen = 0;
+  for (int i = 0; i < m->nkeys; i++) {
+    if (m->keys[i].n != 1) continue;
+    const char *k = m->keys[i].key, *d = strchr(k, '.');
+    if (strlen(last) == 0 || lastlen != (size_t)(d - k) || strncmp(last, k, lastlen)) {
+      fprintf(a.f, "[%.*s]\n", (int)(d - k), k);
+      last = k;
+      lastlen = (size_t)(d - k);
+    }
+    fprintf(a.f, "%s = %s\n", d + 1, m->keys[i].value[0]);
+  }
+  if (dg_atomic_commit(&a)) return DG_EFAIL;
+
+  snprintf(path, sizeof path, "%s/jobs.tsv", dir);
+  jobs_hash(path, have);
+  if (!strcmp(have, hash)) return DG_OK; /* the job table is immutable */
+  if (have[0])
+    fprintf(stderr, "dustgas sweep: %s changed: new job table %s (finished points with the "
+            "same run id are kept)\n", m->path, path);
+  if (dg_atomic_open(&a, path)) return DG_EFAIL;
+  FILE *f = a.f;
+  long nbatch = (m->npoints + m->batch - 1) / m->batch;
+  dg_tsv_scalar_str(f, "program", "dustgas");
+  dg_tsv_scalar_str(f, "version", dg_version);
+  dg_tsv_scalar_str(f, "manifest", m->path);
+  dg_tsv_scalar_str(f, "manifest_hash", hash);
+  dg_tsv_scalar_str(f, "name", m->name);
+  dg_tsv_scalar_str(f, "engine", m->engine);
+  fprintf(f, "# points = %ld\n# batches = %ld\n# batch_size = %d\n", m->npoints, nbatch,
+          m->batch);
+  fprintf(f, "run_id\tindex\tbatch");
+  for (int i = 0; i < m->nkeys; i++)
+    if (m->keys[i].n > 1) fprintf(f, "\t%s", m->keys[i].key);
+  fprintf(f, "\n");
+  int *choice = malloc((size_t)m->nkeys * sizeof *choice);
+  char (*ids)[17] = malloc((size_t)m->npoints * sizeof *ids);
+  if (!choice || !ids) {
+    free(choice), free(ids);
+    dg_atomic_abort(&a);
+    return dg_error_set(DG_EFAIL, "out of memory");
+  }
+  for (long p = 0; p < m->npoints; p++) {
+    dg_manifest_choice(m, p, choice);
+    dg_manifest_run_id(m, p, ids[p]);
+    fprintf(f, "%s\t%ld\t%ld", ids[p], p, p / m->batch);
+    for (int i = 0; i < m->nkeys; i++)
+      if (m->keys[i].n > 1) fprintf(f, "\t%s", m->keys[i].value[choice[i]]);
+    fprintf(f, "\n");
+  }
+  free(choice);
+  /* distinct points have distinct ids unless the 64-bit hash collides: check */
+  qsort(ids, (size_t)m->npoints, sizeof *ids, (int (*)(const void *, const void *))strcmp);
+  for (long p = 1; p < m->npoints; p++)
+    if (!strcmp(ids[p], ids[p - 1])) {
+      free(ids);
+      dg_atomic_abort(&a);
+      return dg_error_set(DG_EFAIL, "%s: two points share run id %s", m->path, ids[p]);
+    }
+  free(ids);
+  return dg_atomic_commit(&a) ? DG_EFAIL : DG_OK;
+}
+
+/* ---- the job table read back ------------------------------------------------------------ */
+void dg_jobs_free(struct dg_jobs *j) {
+  for (int a = 0; a < j->naxis; a++) free(j->axis[a]);
+  free(j->axis);
+  if (j->values)
+    for (long i = 0; i < j->n * j->naxis; i++) free(j->values[i]);
+  free(j->values);
+  free(j->run_id);
+  free(j->batch);
+  memset(j, 0, sizeof *j);
+}
+
+int dg_jobs_read(struct dg_jobs *j, const char *dir) {
+  memset(j, 0, sizeof *j);
+  char path[DG_PATH_MAX + 16];
+  snprintf(path, sizeof path, "%s/jobs.tsv", dir);
+  FILE *f = fopen(path, "r");
+  if (!f) return dg_error_set(DG_EINPUT, "%s: cannot open: %s (run 'dustgas sweep expand' "
+                              "first)", path, strerror(errno));
+  static char line[1 << 16];
+  long n = -1, cap = 0, row = 0;
+  int header = 0, st = DG_OK, lineno = 0;
+  while (fgets(line, sizeof line, f)) {
+    lineno++;
+    line[strcspn(line, "\n")] = 0;
+    if (line[0] == '#') {
+      sscanf(line, "# points = %ld", &n);
+      sscanf(line, "# batches = %d", &j->nbatch);
+      sscanf(line, "# name = %127s", j->name);
+      sscanf(line, "# engine = %15s", j->engine);
+      sscanf(line, "# manifest_hash = %16s", j->hash);
+      continue;
+    }
+    char *save = NULL, *tok;
+    if (!header) {
+      header = 1;
+      int c = 0;
+      for (tok = strtok_r(line, "\t", &save); tok; tok = strtok_r(NULL, "\t", &save), c++) {
+        if (c < 3) continue;
+        char **na = realloc(j->axis, (size_t)(j->naxis + 1) * sizeof *na);
+        if (!na) { st = DG_EFAIL; break; }
+        j->axis = na;
+        j->axis[j->naxis++] = xstrdup(tok);
+      }
+      if (n < 0) { st = dg_error_set(DG_EFAIL, "%s: no '# points' line", path); break; }
+      cap = n;
+      j->run_id = malloc((size_t)(cap ? cap : 1) * sizeof *j->run_id);
+      j->batch = malloc((size_t)(cap ? cap : 1) * sizeof *j->batch);
+      j->values = calloc((size_t)(cap * j->naxis + 1), sizeof *j->values);
+      if (!j->run_id || !j->batch || !j->values) { st = dg_error_set(DG_EFAIL, "out of memory"); break; }
+      continue;
+    }
+    if (row >= cap) { st = dg_error_set(DG_EFAIL, "%s:%d: more rows than points", path, lineno); break; }
+    int c = 0;
+    for (tok = strtok_r(line, "\t", &save); tok; tok = strtok_r(NULL, "\t", &save), c++) {
+      if (c == 0) snprintf(j->run_id[row], 17, "%s", tok);
+      else if (c == 2) j->batch[row] = atoi(tok);
+      else if (c >= 3 && c - 3 < j->naxis) j->values[row * j->naxis + c - 3] = xstrdup(tok);
+    }
+    if (c != 3 + j->naxis) { st = dg_error_set(DG_EFAIL, "%s:%d: %d columns, expected %d", path, lineno, c, 3 + j->naxis); break; }
+    row++;
+  }
+  fclose(f);
+  if (!st && row != n) st = dg_error_set(DG_EFAIL, "%s: %ld rows, expected %ld (truncated job table)", path, row, n);
+  j->n = row;
+  if (st) dg_jobs_free(j);
+  return st;
+}
+
+void dg_sweep_point_path(char *buf, size_t n, const char *dir, const char *run_id) {
+  snprintf(buf, n, "%s/points/%s.tsv", dir, run_id);
+}
+
+int dg_sweep_point_done(const char *path, const char *run_id) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  char want[64], tail[64];
+  int n = snprintf(want, sizeof want, "# point_done = %s\n", run_id);
+  int ok = 0;
+  if (fseek(f, -n, SEEK_END) == 0 && fread(tail, 1, (size_t)n, f) == (size_t)n)
+    ok = !memcmp(tail, want, (size_t)n);
+  fclose(f);
+  return ok;
+}
+
+/* ---- collection ------------------------------------------------------------------------- */
+struct point_scalars { int n; char **name, **value; int status; };
+
+static void ps_free(struct point_scalars *p) {
+  for (int i = 0; i < p->n; i++) free(p->name[i]), free(p->value[i]);
+  free(p->name), free(p->value);
+  memset(p, 0, sizeof *p);
+}
+
+/* The "# name = value" lines of a point file, but for the preamble's text. */
+static int ps_read(struct point_scalars *p, const char *path) {
+  memset(p, 0, sizeof *p);
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  static const char *const skip[] = {"program", "version", "command", "scene", "point_done", NULL};
+  char line[4096];
+  while (fgets(line, sizeof line, f)) {
+    if (line[0] != '#' || line[1] != ' ') continue;
+    line[strcspn(line, "\n")] = 0;
+    char *eq = strstr(line, " = ");
+    if (!eq) continue;
+    *eq = 0;
+    const char *name = line + 2, *value = eq + 3;
+    if (!strcmp(name, "point_status")) { p->status = atoi(value); continue; }
+    int s;
+    for (s = 0; skip[s] && strcmp(skip[s], name); s++) {}
+    if (skip[s]) continue;
+    char **nn = realloc(p->name, (size_t)(p->n + 1) * sizeof *nn);
+    if (nn) p->name = nn;
+    char **nv = realloc(p->value, (size_t)(p->n + 1) * sizeof *nv);
+    if (nv) p->value = nv;
+    if (!nn || !nv) break;
+    p->name[p->n] = xstrdup(name);
+    p->value[p->n] = xstrdup(value);
+    p->n++;
+  }
+  fclose(f);
+  return 0;
+}
+
+static int h5_string_column(hid_t g, const char *name, long n, char *const *v) {
+  size_t w = 1;
+  for (long i = 0; i < n; i++) if (strlen(v[i]) + 1 > w) w = strlen(v[i]) + 1;
+  char *buf = calloc((size_t)n ? (size_t)n : 1, w);
+  if (!buf) return -1;
+  for (long i = 0; i < n; i++) memcpy(buf + i * w, v[i], strlen(v[i]));
+  hsize_t dim = (hsize_t)n;
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, w);
+  hid_t sp = H5Screate_simple(1, &dim, NULL);
+  hid_t d = H5Dcreate2(g, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t e = d < 0 ? -1 : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+  if (d >= 0) H5Dclose(d);
+  H5Sclose(sp);
+  H5Tclose(type);
+  free(buf);
+  return e < 0 ? -1 : 0;
+}
+
+static int h5_double_column(hid_t g, const char *name, long n, const double *v) {
+  hsize_t dim = (hsize_t)n;
+  hid_t sp = H5Screate_simple(1, &dim, NULL);
+  hid_t d = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t e = d < 0 ? -1 : H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
+  if (d >= 0) H5Dclose(d);
+  H5Sclose(sp);
+  return e < 0 ? -1 : 0;
+}
+
+static int h5_attr(hid_t loc, const char *name, const char *v) {
+  hid_t type = H5Tcopy(H5T_C_S1), sp = H5Screate(H5S_SCALAR);
+  H5Tset_size(type, strlen(v) + 1);
+  hid_t a = H5Acreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+  herr_t e = a < 0 ? -1 : H5Awrite(a, type, v);
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(sp);
+  H5Tclose(type);
+  return e < 0 ? -1 : 0;
+}
+
+/* A column of text values: numbers (nan and inf allowed) become doubles. */
+static int all_numeric(long n, char *const *v, double *out) {
+  for (long i = 0; i < n; i++) {
+    char *end;
+    out[i] = strtod(v[i], &end);
+    if (end == v[i] || *end) return 0;
+  }
+  return 1;
+}
+
+/* HDF5 table: /columns/<name> one dataset per column (double where every value is a number,
+ * else fixed-length text), attributes program, version, name, engine, manifest_hash. Written
+ * to path.tmp.PID and renamed. */
+static int write_h5(const char *path, const struct dg_jobs *j, int ncol, char **names,
+                    char **cells /* [p * ncol + c] */) {
+  char tmp[DG_PATH_MAX + 32];
+  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) return dg_error_set(DG_EFAIL, "%s: cannot create HDF5 file", tmp);
+  int e = 0;
+  e |= h5_attr(f, "program", "dustgas");
+  e |= h5_attr(f, "version", dg_version);
+  e |= h5_attr(f, "name", j->name);
+  e |= h5_attr(f, "engine", j->engine);
+  e |= h5_attr(f, "manifest_hash", j->hash);
+  hid_t g = H5Gcreate2(f, "columns", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  double *d = malloc((size_t)(j->n ? j->n : 1) * sizeof *d);
+  char **col = malloc((size_t)(j->n ? j->n : 1) * sizeof *col);
+  if (g < 0 || !d || !col) e = -1;
+  for (int c = 0; c < ncol && !e; c++) {
+    for (long p = 0; p < j->n; p++) col[p] = cells[p * ncol + c];
+    e |= all_numeric(j->n, col, d) ? h5_double_column(g, names[c], j->n, d)
+                                  : h5_string_column(g, names[c], j->n, col);
+  }
+  free(d);
+  free(col);
+  if (g >= 0) H5Gclose(g);
+  if (H5Fclose(f) < 0) e = -1;
+  if (e || rename(tmp, path)) {
+    remove(tmp);
+    return dg_error_set(DG_EFAIL, "%s: cannot write the HDF5 table", path);
+  }
+  return DG_OK;
+}
+
+int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
+  struct dg_jobs j;
+  int st = dg_jobs_read(&j, dir);
+  if (st) return st;
+  struct point_scalars *ps = calloc((size_t)(j.n ? j.n : 1), sizeof *ps);
+  if (!ps) { dg_jobs_free(&j); return dg_error_set(DG_EFAIL, "out of memory"); }
+  long missing = 0, failed = 0, ref = -1;
+  char path[DG_PATH_MAX + 64], first_missing[17] = "";
+  for (long p = 0; p < j.n; p++) {
+    dg_sweep_point_path(path, sizeof path, dir, j.run_id[p]);
+    if (!dg_sweep_point_done(path, j.run_id[p]) || ps_read(&ps[p], path)) {
+      if (!missing++) snprintf(first_missing, sizeof first_missing, "%s", j.run_id[p]);
+      continue;
+    }
+    if (ps[p].status) failed++;
+    else if (ref < 0) ref = p;
+  }
+  if (missing) {
+    st = dg_error_set(DG_EFAIL, "%s: %ld of %ld points not finished (first: %s); run the sweep "
+                      "again", dir, missing, j.n, first_missing);
+    goto done;
+  }
+  if (ref < 0) ref = 0;
+  /* columns: run_id, the swept keys, the engine's scalars (from a point that succeeded),
+   * point_status */
+  int ncol = 1 + j.naxis + (j.n ? ps[ref].n : 0) + 1;
+  char **names = malloc((size_t)ncol * sizeof *names);
+  char **cells = malloc((size_t)(ncol * j.n + 1) * sizeof *cells);
+  char (*status)[12] = malloc((size_t)(j.n + 1) * sizeof *status);
+  if (!names || !cells || !status) {
+    free(names), free(cells), free(status);
+    st = dg_error_set(DG_EFAIL, "out of memory");
+    goto done;
+  }
+  int c = 0;
+  names[c++] = "run_id";
+  for (int a = 0; a < j.naxis; a++) names[c++] = j.axis[a];
+  for (int s = 0; j.n && s < ps[ref].n; s++) names[c++] = ps[ref].name[s];
+  names[c++] = "point_status";
+  static char nan_text[] = "nan";
+  for (long p = 0; p < j.n; p++) {
+    char **row = cells + p * ncol;
+    c = 0;
+    row[c++] = j.run_id[p];
+    for (int a = 0; a < j.naxis; a++) row[c++] = j.values[p * j.naxis + a];
+    for (int s = 0; s < ps[ref].n; s++) {
+      /* the same engine writes the same names in the same order: try that place first */
+      const char *name = ps[ref].name[s];
+      char *v = nan_text;
+      if (s < ps[p].n && !strcmp(ps[p].name[s], name)) v = ps[p].value[s];
+      else
+        for (int q = 0; q < ps[p].n; q++)
+          if (!strcmp(ps[p].name[q], name)) { v = ps[p].value[q]; break; }
+      row[c++] = ps[p].status ? nan_text : v;
+    }
+    snprintf(status[p], sizeof status[p], "%d", ps[p].status);
+    row[c++] = status[p];
+  }
+
+  struct dg_atomic a;
+  if ((st = dg_atomic_open(&a, tsv))) goto free_table;
+  dg_tsv_scalar_str(a.f, "program", "dustgas");
+  dg_tsv_scalar_str(a.f, "version", dg_version);
+  dg_tsv_scalar_str(a.f, "command", "sweep collect");
+  dg_tsv_scalar_str(a.f, "name", j.name);
+  dg_tsv_scalar_str(a.f, "engine", j.engine);
+  dg_tsv_scalar_str(a.f, "manifest_hash", j.hash);
+  fprintf(a.f, "# points = %ld\n# failed_points = %ld\n", j.n, failed);
+  for (c = 0; c < ncol; c++) fprintf(a.f, "%s%s", c ? "\t" : "", names[c]);
+  fputc('\n', a.f);
+  for (long p = 0; p < j.n; p++)
+    for (c = 0; c < ncol; c++)
+      fprintf(a.f, "%s%s", cells[p * ncol + c], c == ncol - 1 ? "\n" : "\t");
+  if ((st = dg_atomic_commit(&a))) goto free_table;
+  if (h5) st = write_h5(h5, &j, ncol, names, cells);
+free_table:
+  free(names), free(cells), free(status);
+done:
+  for (long p = 0; p < j.n; p++) ps_free(&ps[p]);
+  free(ps);
+  dg_jobs_free(&j);
+  return st;
+}

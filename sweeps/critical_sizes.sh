@@ -1,0 +1,57 @@
+#!/bin/sh
+# sweeps/critical_sizes.sh TABLES_DIR > critical_sizes.tsv
+# The critical grain diameter sigma_c (T_1(sigma_c) = W_ad(sigma_c), dustgas estimate) per
+# regime and material corner, from the estimator tables of the bounce sweeps. sigma_c does not
+# depend on the point's own grain diameter, so each (regime, material) corner is one row.
+# The '#' lines on top summarise the range over the material corners per sweep and T_g.
+set -eu
+dir=${1:-tables}
+files=""
+for n in paper-bounce bounce-map mmsn cloud; do
+  [ -f "$dir/$n.tsv" ] && files="$files $dir/$n.tsv"
+done
+version=$(sed -n 's/^# version = //p' $files /dev/null 2>/dev/null | head -n 1)
+# shellcheck disable=SC2086
+awk -F'\t' -v version="${version:-unknown}" '
+function name(f) { sub(/.*\//, "", f); sub(/\.tsv$/, "", f); return f }
+FNR == 1 { h = 0; sw = name(FILENAME) }
+/^#/ { next }
+!h { delete c; for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+{
+  if ($c["point_status"] != 0) next
+  key = sw
+  split("r_AU T_g_K n_g_m3 m_g_g_mol rho_kg_m3 Y_Pa nu chi_J_m2 dust_to_gas epsilon", cols, " ")
+  row = sw
+  for (i = 1; i <= 10; i++) { v = $c[cols[i]]; row = row "\t" v; key = key "|" v }
+  if (key in seen) next
+  seen[key] = 1
+  s = $c["sigma_c_m"]; st = $c["sigma_c_status"]
+  um = (s == "nan" || s == "-nan") ? "nan" : sprintf("%.4g", s * 1e6)
+  rows[++n] = row "\t" s "\t" um "\t" st
+  g = sw "\tT_g_K = " $c["T_g_K"]
+  if (sw == "mmsn") g = sw "\tall radii"
+  if (sw == "cloud") g = sw "\tT_g_K = " $c["T_g_K"]
+  if (um != "nan") {
+    if (!(g in lo) || s + 0 < lo[g] + 0) lo[g] = s
+    if (!(g in hi) || s + 0 > hi[g] + 0) hi[g] = s
+  }
+  if (!(g in cnt)) order[++ng] = g
+  cnt[g]++
+  if (st == -1) allb[g]++
+  if (st == 1) alls[g]++
+}
+END {
+  print "# program = dustgas"
+  print "# version = " version
+  print "# command = sweeps/critical_sizes.sh"
+  print "# critical diameter sigma_c: T_1(sigma_c) = W_ad(sigma_c) (Eqs. Wad, cond); smaller grains bounce"
+  print "# sigma_c_status: 0 found, -1 every size in the searched range bounces, 1 every size sticks, 2 several crossings"
+  print "# paper (Sec. IV): bouncing only for sigma ~ 0.01-1 um and smaller at 300 K, ~ 0.1-5 um and smaller at 1500 K"
+  for (i = 1; i <= ng; i++) {
+    g = order[i]; split(g, p, "\t")
+    r = (g in lo) ? sprintf("%.3g to %.3g um", lo[g] * 1e6, hi[g] * 1e6) : "none found"
+    printf "# range %s %s: sigma_c %s over %d corners (%d all-bounce, %d all-stick)\n", p[1], p[2], r, cnt[g], allb[g] + 0, alls[g] + 0
+  }
+  print "sweep\tr_AU\tT_g_K\tn_g_m3\tm_g_g_mol\trho_kg_m3\tY_Pa\tnu\tchi_J_m2\tdust_to_gas\tepsilon\tsigma_c_m\tsigma_c_um\tsigma_c_status"
+  for (i = 1; i <= n; i++) print rows[i]
+}' $files /dev/null

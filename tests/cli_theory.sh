@@ -1,0 +1,124 @@
+#!/bin/sh
+# cli_theory.sh: the command line of steady/evolve/eps, and every scene rejection rule once:
+# exit status 2, a message "file:line: section.key: reason", and no output file left.
+# DG_BIN is the dustgas binary under test.
+bin=${DG_BIN:-bin/dustgas}
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+good="$dir/good.ini"
+cat > "$good" <<'INI'
+[mixture]
+kmax = 12
+[collisions]
+model = constant
+epsilon = 0.7
+[gas]
+T_g = 1
+INI
+
+pass() { echo "PASS $1"; }
+fail() { echo "FAIL $1: $2"; }
+
+# reject NAME 'expected message part' ini-text [overrides...]
+reject() {
+  name=$1; want=$2; text=$3; shift 3
+  printf '%s\n' "$text" > "$dir/bad.ini"
+  out=$("$bin" evolve "$dir/bad.ini" "$@" -o "$dir/out.h5" 2>&1 >/dev/null); rc=$?
+  if [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -qF -- "$want" && [ ! -e "$dir/out.h5" ] &&
+     [ -z "$(ls "$dir" | grep tmp)" ]; then pass "rejects $name"
+  else fail "rejects $name" "rc=$rc msg='$out' want '$want'"; fi
+}
+B='[mixture]
+kmax = 12
+[collisions]
+model = constant
+epsilon = 0.7'
+reject "unknown section" "bad.ini:2: foo.x: unknown section [foo]" "[foo]
+x = 1"
+reject "unknown key" "bad.ini:2: mixture.kmaxx: unknown key" "[mixture]
+kmaxx = 12"
+reject "missing required key" "gas.T_g: required key missing" "$B"
+reject "malformed number" "bad.ini:7: gas.T_g: '1.0.3' is not a finite number" "$B
+[gas]
+T_g = 1.0.3"
+reject "NaN" "bad.ini:7: gas.T_g: 'nan' is not finite" "$B
+[gas]
+T_g = nan"
+reject "inf" "bad.ini:7: gas.T_g: 'inf' is not finite" "$B
+[gas]
+T_g = inf"
+reject "epsilon above 1" "bad.ini:5: collisions.epsilon: epsilon = 1.5 is outside its range (0, 1]" "[mixture]
+kmax = 12
+[collisions]
+model = constant
+epsilon = 1.5
+[gas]
+T_g = 1"
+reject "epsilon 0" "collisions.epsilon: epsilon = 0 is outside" "[mixture]
+kmax = 12
+[collisions]
+epsilon = 0"
+reject "negative density" "bad.ini:3: mixture.n1: n1 = -1 is outside" "[mixture]
+kmax = 12
+n1 = -1"
+reject "negative temperature" "bad.ini:7: gas.T_g: T_g = -2 is outside" "$B
+[gas]
+T_g = -2"
+reject "kmax < 1" "bad.ini:2: mixture.kmax: kmax = 0 is outside" "[mixture]
+kmax = 0"
+reject "non-integer kmax" "mixture.kmax: '2.5' is not an integer" "[mixture]
+kmax = 2.5"
+reject "akappa < 0" "bad.ini:4: collisions.akappa: akappa = -0.1 is outside" "[mixture]
+kmax = 3
+[collisions]
+akappa = -0.1"
+reject "unknown model" "collisions.model: 'hertz' is not one of: constant viscoelastic" "[collisions]
+model = hertz"
+reject "duplicate key" "bad.ini:3: mixture.kmax: given twice (first at line 2)" "[mixture]
+kmax = 3
+kmax = 4"
+reject "malformed line" "bad.ini:2: malformed line" "[mixture]
+this is not a key"
+reject "bad override" "command line: gas.T_g: 'abc' is not a finite number" "$B
+[gas]
+T_g = 1" gas.T_g=abc
+reject "unknown override" "command line: gas.Tg: unknown key" "$B
+[gas]
+T_g = 1" gas.Tg=1
+reject "unknown stepper" "evolve.stepper: unknown stepper 'euler'" "$B
+[gas]
+T_g = 1
+[evolve]
+stepper = euler"
+reject "list file without list" "mixture.distribution: distribution = list needs mixture.list" "[mixture]
+distribution = list
+[collisions]
+epsilon = 0.5
+[gas]
+T_g = 1"
+printf '1 1\n2 abc\n' > "$dir/n.txt"
+reject "bad list file" "n.txt:2: mixture.list: n_k must be a finite number" "[mixture]
+distribution = list
+list = n.txt
+[collisions]
+epsilon = 0.5
+[gas]
+T_g = 1"
+
+# missing scene file, unknown option
+out=$("$bin" steady "$dir/none.ini" 2>&1); rc=$?
+[ $rc -eq 2 ] && printf '%s' "$out" | grep -q "cannot open scene" && pass "missing scene file" || fail "missing scene file" "rc=$rc $out"
+
+# good runs: steady prints the contract; evolve writes HDF5 atomically
+out=$("$bin" steady "$good"); rc=$?
+printf '%s\n' "$out" | grep -q '^# B = ' && printf '%s\n' "$out" | grep -q '^k	n_k	T_k	T_k_over_T_g$' &&
+  [ "$(printf '%s\n' "$out" | grep -vc '^#')" -eq 13 ] && [ $rc -eq 0 ] &&
+  pass "steady prints scalars and a 12-row table" || fail "steady output" "rc=$rc"
+"$bin" evolve "$good" evolve.samples=5 evolve.t_end=10 -o "$dir/ev.h5" > "$dir/ev.tsv"; rc=$?
+if [ $rc -eq 0 ] && command -v h5dump >/dev/null; then
+  dims=$(h5dump -H -d /observables/temperature/value "$dir/ev.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9, ]* )' )
+  ver=$(h5dump -a /version "$dir/ev.h5" | grep -c 'dustgas\|[0-9a-f]\{7\}')
+  printf '%s' "$dims" | grep -q '( 5, 12 )' && [ "$ver" -ge 1 ] && pass "evolve HDF5 value[5][12] with version" || fail "evolve HDF5" "$dims"
+else fail "evolve HDF5" "rc=$rc"; fi
+"$bin" --version | grep -q '^dustgas ' && pass "--version" || fail "--version" ""
+"$bin" steady --help | grep -q 'epsilon' && pass "steady --help lists keys" || fail "steady --help" ""
+out=$("$bin" eps "$good" collisions.akappa=0.2 | grep -c '	1$'); [ "$out" -gt 10 ] && pass "eps table marks the series range" || fail "eps" "$out"
