@@ -16,6 +16,7 @@
  * R = m_eff s2/T_k, exactly as printed (the general form is right; its equal-temperature
  * reduction is corrected in NOTES.md 1.3). */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "dustgas.h"
@@ -66,28 +67,51 @@ double dg_cooling_Q(const struct dg_mixture *mx, const struct dg_restitution *r,
   return Q;
 }
 
-/* Eq. sys: dT_k/dt = -sum_i Q_ki + 2 gamma_k (T_g - T_k); J[k*K+i] = d(dT_k/dt)/dT_i. */
+/* Eq. sys: dT_k/dt = -sum_i Q_ki + 2 gamma_k (T_g - T_k); J[k*K+i] = d(dT_k/dt)/dT_i.
+ * s2, sigma_ki, m_eff and q are symmetric in (k, i), so each unordered pair is evaluated
+ * once and gives both Q_ki and Q_ik (and their derivatives). */
 void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, double akappa,
                 const double *T, double *dTdt, double *J) {
   int K = mx->K;
-  double sak = sqrt(akappa), c[K > 0 ? K : 1], p[K > 0 ? K : 1];
-  for (int a = 0; a < K; a++) c[a] = cbrt(a + 1.0), p[a] = pow(c[a], 10);
+  double sak = sqrt(akappa), *w = malloc(4 * (size_t)K * sizeof *w);
+  double *c = w, *p = w + K, *a = w + 2 * K, *sum = w + 3 * K;
+  for (int k = 0; k < K; k++) {
+    c[k] = cbrt(k + 1.0), p[k] = pow(c[k], 10), a[k] = T[k] / mx->m[k], sum[k] = 0;
+  }
   if (J) memset(J, 0, (size_t)K * K * sizeof *J);
-  for (int a = 0; a < K; a++) {
-    double mk = mx->m[a], sum = 0, diag = 0;
-    double *Jrow = J ? J + (size_t)a * K : NULL;
-    for (int b = 0; b < K; b++) {
-      double sig = 0.5 * (mx->sigma[a] + mx->sigma[b]);
-      double mi = mx->m[b], mu = mi / (mi + mk), meff = mk * mu;
-      double pre = C_XI * mx->n[b] * sig * sig * mu, dk = 0, di = 0;
-      double G = sak > 0 ? pair_G(a + 1, b + 1, c[a], c[b], p[a], p[b]) : 0;
-      sum += pair_Q(r, pre, meff, mk, mi, sak, G, T[a], T[b], Jrow ? &dk : NULL, &di);
-      if (Jrow) {
-        diag -= dk;
-        Jrow[b] -= di;
+  double F[2] = {1 + r->epsilon, (1 + r->epsilon) * (1 + r->epsilon)}, dF[2] = {0, 0};
+  for (int k = 0; k < K; k++) {
+    double mk = mx->m[k];
+    for (int i = k; i < K; i++) {
+      double mi = mx->m[i], s2 = a[k] + a[i], s = sqrt(s2), q = 0;
+      double sig = 0.5 * (mx->sigma[k] + mx->sigma[i]), base = C_XI * sig * sig * s;
+      double mu = mi / (mi + mk), meff = mk * mu; /* mu = mu_ik; mu_ki = 1 - mu */
+      if (r->varies) {
+        q = sak > 0 ? sak * exp(0.05 * log(pair_G(k + 1, i + 1, c[k], c[i], p[k], p[i]) * 2 * s2))
+                    : 0;
+        r->moments(r, q, F, dF);
+      }
+      double X = 0.5 * meff * s2 * F[1];
+      double pki = base * mx->n[i] * mu, pik = base * mx->n[k] * (1 - mu);
+      sum[k] += pki * (T[k] * F[0] - X);
+      if (i != k) sum[i] += pik * (T[i] * F[0] - X);
+      if (!J) continue;
+      /* dQ/ds2 = (pre/s) (T_own P - Y) with pre/s = base n mu / s */
+      double dq = q / (20 * s2);
+      double P = F[0] / (2 * s) + s * dF[0] * dq;
+      double Y = 0.5 * meff * (1.5 * s * F[1] + s * s2 * dF[1] * dq);
+      double dki = pki / s * (T[k] * P - Y), dik = pik / s * (T[i] * P - Y);
+      J[(size_t)k * K + k] -= pki * F[0] + dki / mk;
+      J[(size_t)k * K + i] -= dki / mi;
+      if (i != k) {
+        J[(size_t)i * K + i] -= pik * F[0] + dik / mi;
+        J[(size_t)i * K + k] -= dik / mk;
       }
     }
-    dTdt[a] = -sum + 2 * mx->gamma[a] * (mx->T_g - T[a]);
-    if (Jrow) Jrow[a] += diag - 2 * mx->gamma[a];
   }
+  for (int k = 0; k < K; k++) {
+    dTdt[k] = -sum[k] + 2 * mx->gamma[k] * (mx->T_g - T[k]);
+    if (J) J[(size_t)k * K + k] -= 2 * mx->gamma[k];
+  }
+  free(w);
 }

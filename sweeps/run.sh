@@ -76,7 +76,7 @@ for m in $manifests; do
   [ "$failed" = 0 ] || say "$name: $failed points failed (point_status != 0 in the table)"
   if [ -n "$PLOTS" ] && [ -f "plots/$name.gp" ]; then
     command -v gnuplot >/dev/null 2>&1 || { echo "sweep: gnuplot not found" >&2; exit 2; }
-    gnuplot -e "table='$TABLES/$name.tsv'; out='$PLOTS/$name'" "plots/$name.gp"
+    gnuplot -e "data='$TABLES/$name.tsv'; out='$PLOTS/$name'" "plots/$name.gp"
   fi
 done
 
