@@ -57,10 +57,12 @@ int dg_cmd_steady(int argc, char **argv) {
     st = DG_EINPUT;
     goto done;
   }
-  double akappa = akappa_of(&s), t0 = wall();
-  double b = dg_b_of_T1(&mx, &r, akappa, mx.T_g), x = dg_cubic_root(b), T1s = NAN;
+  double akappa = akappa_of(&s), t0 = wall(), T1s = NAN;
   int iterations = 0;
-  if (s.output.single && (st = dg_steady_single(&mx, &r, akappa, &T1s))) goto fail;
+  /* viscoelastic: b depends on T1, so the cubic is evaluated with b(T1) of EqT1's root */
+  int need_single = s.output.single || (s.output.cubic && r.varies);
+  if (need_single && (st = dg_steady_single(&mx, &r, akappa, &T1s))) goto fail;
+  double b = dg_b_of_T1(&mx, &r, akappa, r.varies ? T1s : mx.T_g), x = dg_cubic_root(b);
   double t1 = wall();
   if (s.output.full) {
     if (!(T = malloc(mx.K * sizeof *T))) {
@@ -77,14 +79,12 @@ int dg_cmd_steady(int argc, char **argv) {
   dg_tsv_scalar(stdout, "T_g", mx.T_g);
   dg_tsv_scalar(stdout, "gamma_1", mx.gamma[0]);
   if (s.output.cubic) {
-    /* viscoelastic: b depends on T1; the cubic uses b(T_g) as a first estimate */
     dg_tsv_scalar(stdout, "b", b);
     dg_tsv_scalar(stdout, "x", x);
     dg_tsv_scalar(stdout, "B", x * x);
     dg_tsv_scalar(stdout, "T1_cubic", x * x * mx.T_g);
   }
   if (s.output.single) {
-    dg_tsv_scalar(stdout, "b_single", dg_b_of_T1(&mx, &r, akappa, T1s));
     dg_tsv_scalar(stdout, "B_single", T1s / mx.T_g);
     dg_tsv_scalar(stdout, "T1_single", T1s);
     dg_tsv_scalar(stdout, "wall_single_s", t1 - t0);

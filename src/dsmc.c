@@ -31,6 +31,9 @@ static int chunks_build(struct dg_dsmc *d);
 
 struct dg_dsmc_thread {
   uint32_t *ga, *gb, *code;     /* the batch piece: grains and pair code of each candidate */
+  uint32_t *wacc, *wcos, *wphi; /* its acceptance, cos theta and azimuth words */
+  float *z[6];                  /* its OU noise: three normals for each grain */
+  uint32_t *w[4];               /* scratch words */
   uint32_t *defer;              /* positions deferred in phase B */
   int ndefer;
   uint32_t *hash, *dirty;       /* open-addressing sets of grain index + 1 */
@@ -73,6 +76,13 @@ static inline void ou_factors(const struct dg_dsmc *d, int j, double dt, float *
   double em = expm1(-d->gamma[j] * dt);
   *f = (float)(1 + em);
   *s2 = (float)(d->T_g / d->m[j] * (-em * (2 + em)));
+}
+/* expm1(-y), y >= 0, in float: below 1/2 the Taylor series in nested form (error y^9/9!,
+ * 1e-8 relative), above it expf (no cancellation there). */
+static inline float expm1_neg(float y) {
+  if (y >= 0.5f) return expf(-y) - 1;
+  return -y * (1 - y * (1.f / 2) * (1 - y * (1.f / 3) * (1 - y * (1.f / 4) * (1 - y * (1.f / 5) *
+         (1 - y * (1.f / 6) * (1 - y * (1.f / 7) * (1 - y * (1.f / 8))))))));
 }
 
 /* ---- the collision rule -------------------------------------------------------------- */
@@ -191,6 +201,10 @@ static int threads_alloc(struct dg_dsmc *d) {
   for (int t = 0; t < d->threads; t++) {
     struct dg_dsmc_thread *th = &d->thr[t];
     th->ga = xcalloc(C, 4, &fail), th->gb = xcalloc(C, 4, &fail);
+    th->wacc = xcalloc(C, 4, &fail), th->wcos = xcalloc(C, 4, &fail);
+    th->wphi = xcalloc(C, 4, &fail);
+    for (int c = 0; c < 6; c++) th->z[c] = xcalloc(C, 4, &fail);
+    for (int c = 0; c < 4; c++) th->w[c] = xcalloc(C, 4, &fail);
     th->code = xcalloc(C, 4, &fail), th->defer = xcalloc(C, 4, &fail);
     th->hash = xcalloc(H, 4, &fail), th->dirty = xcalloc(H, 4, &fail);
     th->hmask = H - 1;
@@ -238,6 +252,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   d->off = xcalloc(K, 8, &fail), d->cnt = xcalloc(K, 8, &fail);
   d->m = xcalloc(K, 8, &fail), d->sigma = xcalloc(K, 8, &fail), d->gamma = xcalloc(K, 8, &fail);
   d->vmax = xcalloc(K, 4, &fail);
+  d->gtick = xcalloc(K, 4, &fail), d->tgm = xcalloc(K, 4, &fail);
   d->coll_species = xcalloc(K, 8, &fail);
   if (d->opt.pair_counts) d->coll_pairs = xcalloc((size_t)K * K, 8, &fail);
   d->npairs = (uint32_t)((uint64_t)K * (K + 1) / 2);
@@ -257,12 +272,16 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
     d->m[j] = mx->m[j], d->sigma[j] = mx->sigma[j];
     d->gamma[j] = d->opt.no_gas ? 0 : mx->gamma[j];
   }
+  /* Time stamps: 2^32 ticks cover 1.25 t_end; a longer run re-bases them (dg_dsmc_sync). */
+  d->tick = 1.25 * (p->t_end > 0 ? p->t_end : 1) / 4294967296.0;
+  for (int j = 0; j < K; j++) {
+    d->gtick[j] = (float)(d->gamma[j] * d->tick);
+    d->tgm[j] = (float)(d->T_g / d->m[j]);
+  }
   if (d->sqrt_akappa)
     for (int i = 0; i < K; i++)
       for (int k = 0; k < K; k++)
         d->sqrt_akappa[(size_t)i * K + k] = (float)sqrt(dg_akappa_pair(akappa, i + 1, k + 1));
-  /* Time stamps: 2^32 ticks cover 1.25 t_end; a longer run re-bases them (dg_dsmc_sync). */
-  d->tick = 1.25 * (p->t_end > 0 ? p->t_end : 1) / 4294967296.0;
   int st = threads_alloc(d);
   if (!st) st = chunks_build(d);
   if (st) {
@@ -287,11 +306,15 @@ void dg_dsmc_free(struct dg_dsmc *d) {
     for (int t = 0; t < d->threads; t++) {
       struct dg_dsmc_thread *th = &d->thr[t];
       free(th->ga), free(th->gb), free(th->code), free(th->defer);
+      free(th->wacc), free(th->wcos), free(th->wphi);
+      for (int c = 0; c < 6; c++) free(th->z[c]);
+      for (int c = 0; c < 4; c++) free(th->w[c]);
       free(th->hash), free(th->dirty), free(th->vseen);
       free(th->coll_species), free(th->coll_pairs);
     }
   free(d->thr);
   free(d->off), free(d->cnt), free(d->m), free(d->sigma), free(d->gamma), free(d->vmax);
+  free(d->gtick), free(d->tgm);
   free(d->coll_species), free(d->coll_pairs), free(d->alias), free(d->g), free(d->sqrt_akappa);
   free(d->ch_sp), free(d->ch_lo), free(d->ch_f);
   free(d);
@@ -303,7 +326,7 @@ double dg_dsmc_bytes(const struct dg_dsmc *d) {
   if (d->sqrt_akappa) b += 4.0 * d->K * d->K;
   if (d->coll_pairs) b += 8.0 * d->K * d->K * (1 + d->threads);
   uint32_t H = d->thr[0].hmask + 1;
-  b += d->threads * (16.0 * d->opt.batch + 8.0 * H + 12.0 * d->K);
+  b += d->threads * (64.0 * d->opt.batch + 8.0 * H + 12.0 * d->K);
   return b;
 }
 
@@ -328,29 +351,26 @@ static inline void note_speed(const struct dg_dsmc *d, struct dg_dsmc_thread *th
   }
 }
 
-/* Candidate n of the batch: grains a (species i) and b (species k), time t. */
-static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th,
-                      const struct dg_rng *rng, uint64_t n, uint32_t a, uint32_t b,
-                      uint32_t code, double t) {
+/* Candidate c of the thread's piece (number n, time t): grains a (species i), b (species k). */
+static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int cx, uint64_t n,
+                      double t) {
+  (void)n;
+  uint32_t code = th->code[cx];
   int i = (int)(code >> 16), k = (int)(code & 0xffff);
-  struct dg_grain *A = d->g + a, *Bg = d->g + b;
+  struct dg_grain *A = d->g + th->ga[cx], *Bg = d->g + th->gb[cx];
   float va[3] = {A->v[0], A->v[1], A->v[2]}, vb[3] = {Bg->v[0], Bg->v[1], Bg->v[2]};
-  uint32_t w[8];
   if (d->thermostat == DG_THERMO_EXACT) {
     /* Bring both grains to time t: the exact OU transition over each one's own gap. */
     uint32_t now = (uint32_t)llround((t - d->t_base) / d->tick);
-    uint32_t ta = A->tick, tb = Bg->tick;
-    if ((ta != now && d->gamma[i] > 0) || (tb != now && d->gamma[k] > 0)) {
-      float z[8], f, s2;
-      dg_rng_block(rng, n, 1, DG_RNG_CAND, w);
-      dg_rng_block(rng, n, 2, DG_RNG_CAND, w + 4);
-      for (int c = 0; c < 8; c += 2) dg_normal2f(w[c], w[c + 1], &z[c], &z[c + 1]);
-      ou_factors(d, i, (double)(now - ta) * d->tick, &f, &s2);
-      float s = sqrtf(s2);
-      for (int c = 0; c < 3; c++) va[c] = f * va[c] + s * z[c];
-      ou_factors(d, k, (double)(now - tb) * d->tick, &f, &s2);
-      s = sqrtf(s2);
-      for (int c = 0; c < 3; c++) vb[c] = f * vb[c] + s * z[4 + c];
+    if (A->tick != now) {
+      float em = expm1_neg(d->gtick[i] * (float)(now - A->tick)), f = 1 + em;
+      float s = sqrtf(d->tgm[i] * (-em * (2 + em)));
+      for (int c = 0; c < 3; c++) va[c] = f * va[c] + s * th->z[c][cx];
+    }
+    if (Bg->tick != now) {
+      float em = expm1_neg(d->gtick[k] * (float)(now - Bg->tick)), f = 1 + em;
+      float s = sqrtf(d->tgm[k] * (-em * (2 + em)));
+      for (int c = 0; c < 3; c++) vb[c] = f * vb[c] + s * th->z[3 + c][cx];
     }
     A->tick = Bg->tick = now;
     note_speed(d, th, i, va);
@@ -358,11 +378,10 @@ static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th,
   }
   float g[3] = {va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]};
   float vs = d->vmax[i] + d->vmax[k];
-  dg_rng_block(rng, n, 3, DG_RNG_CAND, w);
-  float u = dg_u01f(w[0]) * vs, e[3];
+  float u = dg_u01f(th->wacc[cx]) * vs, e[3];
   if (d->opt.kernel == DG_KERNEL_PAPER) {
     /* e uniform on the sphere, accepted with probability |g.e| / (vmax_i + vmax_k). */
-    dg_unit_vector(w[1], w[2], e);
+    dg_unit_vector(th->wcos[cx], th->wphi[cx], e);
     float ge = fabsf(g[0] * e[0] + g[1] * e[1] + g[2] * e[2]);
     if (ge > vs) th->st.overshoots++;
     if (u >= ge) goto store;
@@ -372,8 +391,8 @@ static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th,
     float gn = sqrtf(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     if (gn > vs) th->st.overshoots++;
     if (u >= gn) goto store;
-    float c = sqrtf(dg_u01f(w[1])), sn = sqrtf(fmaxf(0.0f, 1 - c * c));
-    float phi = 6.283185307179586f * (float)(w[2] >> 8) * 0x1p-24f;
+    float c = sqrtf(dg_u01f(th->wcos[cx])), sn = sqrtf(fmaxf(0.0f, 1 - c * c));
+    float phi = 6.283185307179586f * (float)(th->wphi[cx] >> 8) * 0x1p-24f;
     float cp = cosf(phi) * sn, sp = sinf(phi) * sn;
     float nx = g[0] / gn, ny = g[1] / gn, nz = g[2] / gn;
     /* an orthonormal basis (p, q) of the plane normal to g (Duff et al., JCGT 6, 2017) */
@@ -402,23 +421,25 @@ store:
   for (int c = 0; c < 3; c++) A->v[c] = va[c], Bg->v[c] = vb[c];
 }
 
-/* Phase A: pairs and grains of the thread's candidates, prefetch, hash set. */
+/* Phase A: the random numbers of the thread's candidates (vectorised), their pairs and
+ * grains, prefetches, and the hash set of the grains. */
 static void phase_draw(const struct dg_dsmc *d, struct dg_dsmc_thread *th,
                        const struct dg_rng *rng, int hashed) {
+  int len = th->len;
+  uint32_t **w = th->w;
   if (hashed) memset(th->hash, 0, (th->hmask + 1) * sizeof *th->hash);
-  for (int c = 0; c < th->len; c++) {
-    uint32_t w[4];
-    dg_rng_block(rng, th->n0 + c, 0, DG_RNG_CAND, w);
-    const struct dg_alias_entry *en = &d->alias[dg_uint_below(w[0], d->npairs)];
-    uint32_t code = w[1] < en->thresh ? en->self : en->alias;
+  dg_rng_fill(rng, th->n0, len, 0, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
+  for (int c = 0; c < len; c++) {
+    const struct dg_alias_entry *en = &d->alias[dg_uint_below(w[0][c], d->npairs)];
+    uint32_t code = w[1][c] < en->thresh ? en->self : en->alias;
     int i = (int)(code >> 16), k = (int)(code & 0xffff);
-    uint32_t a = (uint32_t)dg_uint_below(w[2], (uint32_t)d->cnt[i]), b;
+    uint32_t a = (uint32_t)dg_uint_below(w[2][c], (uint32_t)d->cnt[i]), b;
     if (i == k) {
-      b = dg_uint_below(w[3], (uint32_t)d->cnt[i] - 1);
+      b = dg_uint_below(w[3][c], (uint32_t)d->cnt[i] - 1);
       if (b >= a) b++;
       b += (uint32_t)d->off[i];
     } else {
-      b = (uint32_t)d->off[k] + dg_uint_below(w[3], (uint32_t)d->cnt[k]);
+      b = (uint32_t)d->off[k] + dg_uint_below(w[3][c], (uint32_t)d->cnt[k]);
     }
     a += (uint32_t)d->off[i];
     th->ga[c] = a, th->gb[c] = b, th->code[c] = code;
@@ -429,12 +450,20 @@ static void phase_draw(const struct dg_dsmc *d, struct dg_dsmc_thread *th,
       hset_put(th->hash, th->hmask, b);
     }
   }
+  dg_rng_fill(rng, th->n0, len, 3, DG_RNG_CAND, th->wacc, th->wcos, th->wphi, w[3]);
+  if (d->thermostat == DG_THERMO_EXACT) {
+    dg_rng_fill(rng, th->n0, len, 1, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
+    dg_normals_fill(len, w[0], w[1], th->z[0], th->z[1]);
+    dg_normals_fill(len, w[2], w[3], th->z[2], th->z[3]);
+    dg_rng_fill(rng, th->n0, len, 2, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
+    dg_normals_fill(len, w[0], w[1], th->z[4], th->z[5]);
+  }
 }
 
 /* Phase B: run the thread's candidates, deferring those that share a grain with an earlier
  * thread's piece. */
 static void phase_run(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int tid,
-                      const struct dg_rng *rng, const struct batch *bt) {
+                      const struct batch *bt) {
   th->ndefer = 0;
   int dirty = 0;
   for (int c = 0; c < th->len; c++) {
@@ -457,7 +486,7 @@ static void phase_run(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int ti
       }
     }
     uint64_t n = th->n0 + c;
-    candidate(d, th, rng, n, a, b, th->code[c], bt->t0 + (double)(n - bt->n0 + 1) * bt->invR);
+    candidate(d, th, c, n, bt->t0 + (double)(n - bt->n0 + 1) * bt->invR);
   }
 }
 
@@ -633,14 +662,13 @@ static void plan(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop, s
 
 /* Phase C: replay deferred candidates, add up counts, raise bounds, time; says whether a
  * paper/gaussian step is due (bt->kick). */
-static void finish(struct dg_dsmc *d, const struct dg_rng *rng, struct batch *bt) {
+static void finish(struct dg_dsmc *d, struct batch *bt) {
   for (int t = 1; t < bt->nthreads; t++) {
     struct dg_dsmc_thread *th = &d->thr[t];
     for (int x = 0; x < th->ndefer; x++) {
       int c = (int)th->defer[x];
       uint64_t n = th->n0 + c;
-      candidate(d, th, rng, n, th->ga[c], th->gb[c], th->code[c],
-                bt->t0 + (double)(n - bt->n0 + 1) * bt->invR);
+      candidate(d, th, c, n, bt->t0 + (double)(n - bt->n0 + 1) * bt->invR);
     }
     d->st.deferred += th->ndefer;
   }
@@ -709,8 +737,8 @@ int dg_dsmc_advance(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop
       plan(d, t_end, stop, &bt);
       if (bt.done) break;
       phase_draw(d, th, &rng, 0);
-      phase_run(d, th, 0, &rng, &bt);
-      finish(d, &rng, &bt);
+      phase_run(d, th, 0, &bt);
+      finish(d, &bt);
       if (bt.kick) {
         kick_pass(d, bt.kick_dt, bt.kick_step);
         kick_done(d);
@@ -729,10 +757,10 @@ int dg_dsmc_advance(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop
       if (bt.done) break;
       phase_draw(d, th, &rng, 1);
 #pragma omp barrier
-      phase_run(d, th, tid, &rng, &bt);
+      phase_run(d, th, tid, &bt);
 #pragma omp barrier
 #pragma omp single
-      finish(d, &rng, &bt);
+      finish(d, &bt);
       if (bt.kick) {
         kick_pass(d, bt.kick_dt, bt.kick_step); /* work-shared; ends with a barrier */
 #pragma omp single

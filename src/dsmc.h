@@ -71,6 +71,7 @@ struct dg_dsmc {
   uint64_t N;            /* grains */
   uint64_t *off, *cnt;   /* species j holds grains off[j] .. off[j] + cnt[j] - 1 */
   double *m, *sigma, *gamma; /* mass, diameter, drag rate */
+  float *gtick, *tgm;    /* gamma tick and T_g/m, float, for the hot loop */
   double T_g, V;         /* gas temperature, volume N1/n1 */
   int thermostat;        /* DG_THERMO_* */
   double h;              /* paper/gaussian: step = time of N h collisions */

@@ -1,5 +1,94 @@
-/* rng.c: the known-answer check of the Philox generator (see rng.h for the streams). */
+/* rng.c: batch random numbers (rng.h) and the known-answer check of the Philox generator.
+ * The loops are written for the vectoriser: no calls, no branches, no errno (sqrt by
+ * Newton iterations), and compiled twice (x86-64-v4 and the default), the better one picked
+ * when the program starts. */
+#include <string.h>
+
 #include "rng.h"
+
+#define PHILOX_M0 0xD2511F53u
+#define PHILOX_M1 0xCD9E8D57u
+#define PHILOX_W0 0x9E3779B9u
+#define PHILOX_W1 0xBB67AE85u
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define DG_CLONES __attribute__((target_clones("arch=x86-64-v4", "default")))
+#else
+#define DG_CLONES
+#endif
+
+/* Philox 4x32-10 (Salmon et al., SC'11), as Random123's philox4x32: ten rounds of two
+ * 32x32 -> 64 multiplications, the key bumped by the Weyl constants between rounds. */
+DG_CLONES
+void dg_rng_fill(const struct dg_rng *r, uint64_t index0, int n, uint32_t sub, uint32_t purpose,
+                 uint32_t *restrict o0, uint32_t *restrict o1, uint32_t *restrict o2,
+                 uint32_t *restrict o3) {
+  const uint32_t key0 = r->key.v[0], key1 = r->key.v[1];
+#pragma omp simd
+  for (int i = 0; i < n; i++) {
+    uint64_t idx = index0 + (uint64_t)i;
+    uint32_t c0 = (uint32_t)idx, c1 = (uint32_t)(idx >> 32), c2 = sub, c3 = purpose;
+    uint32_t k0 = key0, k1 = key1;
+#pragma GCC unroll 10
+    for (int round = 0; round < 10; round++) {
+      uint64_t p0 = (uint64_t)PHILOX_M0 * c0, p1 = (uint64_t)PHILOX_M1 * c2;
+      uint32_t n0 = (uint32_t)(p1 >> 32) ^ c1 ^ k0, n2 = (uint32_t)(p0 >> 32) ^ c3 ^ k1;
+      c1 = (uint32_t)p1, c3 = (uint32_t)p0, c0 = n0, c2 = n2;
+      k0 += PHILOX_W0, k1 += PHILOX_W1;
+    }
+    o0[i] = c0, o1[i] = c1, o2[i] = c2, o3[i] = c3;
+  }
+}
+
+static inline float as_float(uint32_t u) {
+  float f;
+  memcpy(&f, &u, 4);
+  return f;
+}
+static inline uint32_t as_uint(float f) {
+  uint32_t u;
+  memcpy(&u, &f, 4);
+  return u;
+}
+/* ln x for a positive normal float: x = 2^e m, m in [sqrt(1/2), sqrt 2), and
+ * ln m = 2 atanh z = 2 (z + z^3/3 + ... + z^9/9), z = (m-1)/(m+1), |z| < 0.172 (error 1e-9). */
+static inline float ln_poly(float x) {
+  uint32_t b = as_uint(x);
+  int e = (int)((b >> 23) & 0xff) - 127;
+  float m = as_float((b & 0x7fffffu) | 0x3f800000u);
+  int big = m > 1.41421356f;
+  m = big ? 0.5f * m : m;
+  e += big;
+  float z = (m - 1) / (m + 1), z2 = z * z;
+  float p = 2 * z * (1 + z2 * (1.f / 3 + z2 * (1.f / 5 + z2 * (1.f / 7 + z2 * (1.f / 9)))));
+  return (float)e * 0.693147181f + p;
+}
+
+DG_CLONES
+void dg_normals_fill(int n, const uint32_t *restrict u, const uint32_t *restrict v,
+                     float *restrict z0, float *restrict z1) {
+#pragma omp simd
+  for (int i = 0; i < n; i++) {
+    float x = (float)u[i] * 0x1p-32f + 0x1p-33f;
+    float r2 = -2.0f * ln_poly(x);
+    /* r = sqrt(r2) = r2 / sqrt(r2): the bit-trick estimate of 1/sqrt and three Newton steps */
+    float y = as_float(0x5f3759dfu - (as_uint(r2) >> 1));
+    y = y * (1.5f - 0.5f * r2 * y * y);
+    y = y * (1.5f - 0.5f * r2 * y * y);
+    y = y * (1.5f - 0.5f * r2 * y * y);
+    float rad = r2 * y;
+    /* angle 2 pi v / 2^32 = q pi/2 + pi/4 + t: quadrant q from the top two bits,
+     * t in [-pi/4, pi/4) from the other 30; Taylor series to t^9 and t^8 (error 2e-8). */
+    uint32_t q = v[i] >> 30;
+    float t = ((float)(v[i] & 0x3fffffffu) * 0x1p-30f - 0.5f) * 1.57079632679f, t2 = t * t;
+    float s = t * (1 + t2 * (-1.f / 6 + t2 * (1.f / 120 + t2 * (-1.f / 5040 + t2 * (1.f / 362880)))));
+    float c = 1 + t2 * (-0.5f + t2 * (1.f / 24 + t2 * (-1.f / 720 + t2 * (1.f / 40320))));
+    float cr = (c - s) * 0.707106781f, sr = (s + c) * 0.707106781f; /* rotated by pi/4 */
+    float cc = q == 0 ? cr : q == 1 ? -sr : q == 2 ? -cr : sr;
+    float ss = q == 0 ? sr : q == 1 ? cr : q == 2 ? -sr : -cr;
+    z0[i] = rad * cc, z1[i] = rad * ss;
+  }
+}
 
 /* Random123's kat_vectors: philox4x32-10 of counter 0, key 0. */
 int dg_rng_selftest(void) {
@@ -9,5 +98,10 @@ int dg_rng_selftest(void) {
   philox4x32_ctr_t o = philox4x32(c, k);
   for (int i = 0; i < 4; i++)
     if (o.v[i] != want[i]) return 1;
+  struct dg_rng r = {k};
+  uint32_t w[4];
+  dg_rng_fill(&r, 0, 1, 0, 0, &w[0], &w[1], &w[2], &w[3]);
+  for (int i = 0; i < 4; i++)
+    if (w[i] != want[i]) return 1;
   return 0;
 }

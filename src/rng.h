@@ -71,6 +71,17 @@ static inline void dg_unit_vector(uint32_t w0, uint32_t w1, float e[3]) {
   e[2] = z;
 }
 
+/* Batch versions (rng.c), vectorised (AVX-512 where the CPU has it, chosen at run time):
+ * dg_rng_fill: blocks (index0 + i, sub, purpose), i = 0..n-1, word c of block i in o_c[i],
+ * identical to dg_rng_block. dg_normals_fill: z0[i], z1[i] = Box-Muller of (u[i], v[i]) with
+ * polynomial log, sqrt and sincos accurate to 1e-6 absolute (4e-5 for |z| < 0.01, where the
+ * float uniform's 24 bits limit the radius). */
+void dg_rng_fill(const struct dg_rng *r, uint64_t index0, int n, uint32_t sub, uint32_t purpose,
+                 uint32_t *restrict o0, uint32_t *restrict o1, uint32_t *restrict o2,
+                 uint32_t *restrict o3);
+void dg_normals_fill(int n, const uint32_t *restrict u, const uint32_t *restrict v,
+                     float *restrict z0, float *restrict z1);
+
 /* Self-check of the Philox implementation against Random123's known-answer vector (kat):
  * returns 0 when it matches. */
 int dg_rng_selftest(void);
