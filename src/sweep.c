@@ -338,8 +338,10 @@ static int blame(const struct dg_manifest *m, const char *what) {
       return dg_error_set(DG_EINPUT, "%s:%d: %s: %s%s", m->path, m->keys[i].line,
                           m->keys[i].key, p + strlen(pat), what);
   }
-  const char *p = strstr(copy, "command line: ");
-  return dg_error_set(DG_EINPUT, "%s: %s%s", m->path, p ? p + 14 : copy, what);
+  const char *p = copy;
+  if (!strncmp(p, "command line: ", 14)) p += 14;
+  else if (!strncmp(p, "/dev/null: ", 11)) p += 11;
+  return dg_error_set(DG_EINPUT, "%s: %s%s", m->path, p, what);
 }
 
 int dg_manifest_validate(const struct dg_manifest *m) {

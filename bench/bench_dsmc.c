@@ -1,0 +1,84 @@
+/* bench_dsmc.c: DSMC throughput (accepted collisions and candidates per second, bytes per
+ * grain) for the paper's k^-3 mixture (scenes/dsmc-fig1.ini) at N1 = 1e5 .. 1e8 on 1 and 2
+ * threads, exact thermostat. Each case first runs to t = warm (the bounds settle), then the
+ * timed part runs a fixed number of collision times. Writes bench/dsmc.tsv (or argv[1]).
+ *   bench_dsmc [OUT.tsv] [N1 ...]      env DG_BENCH_BATCH: candidates per thread per batch */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "dsmc.h"
+
+static double wall(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+int main(int argc, char **argv) {
+  const char *out = argc > 1 ? argv[1] : "bench/dsmc.tsv";
+  double sizes[8] = {1e5, 1e6, 1e7, 1e8};
+  int nsize = 4;
+  if (argc > 2) {
+    nsize = 0;
+    for (int i = 2; i < argc && nsize < 8; i++) sizes[nsize++] = atof(argv[i]);
+  }
+  const char *bs = getenv("DG_BENCH_BATCH");
+  const char *thr = getenv("DG_BENCH_THREADS");
+  FILE *f = fopen(out, "w");
+  if (!f) {
+    perror(out);
+    return 1;
+  }
+  fprintf(f, "# program = bench_dsmc\n# version = %s\n# scene = scenes/dsmc-fig1.ini\n"
+             "# thermostat = exact\n# machine_cores = 2 (shared)\n",
+          dg_version);
+  fprintf(f, "N1\tN\tK\tthreads\tcollisions\tcandidates\twall_s\tcollisions_per_s\t"
+             "candidates_per_s\tacceptance\tbytes_per_grain\tdeferred_fraction\n");
+  for (int si = 0; si < nsize; si++) {
+    for (int threads = 1; threads <= 2; threads++) {
+      if (thr && atoi(thr) != threads) continue;
+      struct dg_scene s;
+      char n1[64], th[64];
+      snprintf(n1, sizeof n1, "dsmc.N1=%g", sizes[si]);
+      snprintf(th, sizeof th, "dsmc.threads=%d", threads);
+      char *ov[] = {n1, th, "dsmc.t_end=100"};
+      if (dg_scene_load(&s, "scenes/dsmc-fig1.ini", 3, ov)) {
+        fprintf(stderr, "%s\n", dg_error_message());
+        return 1;
+      }
+      struct dg_mixture mx;
+      struct dg_restitution r;
+      struct dg_dsmc *d;
+      struct dg_dsmc_opts o = {0};
+      if (bs) o.batch = atoi(bs);
+      if (dg_mixture_create(&mx, &s) || dg_restitution_create(&r, &s) ||
+          dg_dsmc_create(&d, &mx, &r, s.collisions.model, s.collisions.akappa, &s.dsmc, &o)) {
+        fprintf(stderr, "%s\n", dg_error_message());
+        return 1;
+      }
+      /* warm-up to t = 0.05, then time a run of about 2 collisions per grain (at least) */
+      dg_dsmc_advance(d, 0.05, NULL);
+      struct dg_dsmc_stats s0 = d->st;
+      double t0 = wall(), tsim = d->t;
+      double target = sizes[si] >= 1e8 ? 0.15 : 0.5;
+      dg_dsmc_advance(d, tsim + target, NULL);
+      double w = wall() - t0;
+      double coll = (double)(d->st.collisions - s0.collisions);
+      double cand = (double)(d->st.candidates - s0.candidates);
+      fprintf(f, "%g\t%llu\t%d\t%d\t%.0f\t%.0f\t%.3f\t%.4g\t%.4g\t%.4f\t%.2f\t%.2e\n", sizes[si],
+              (unsigned long long)d->N, d->K, d->threads, coll, cand, w, coll / w, cand / w,
+              coll / cand, dg_dsmc_bytes(d) / d->N,
+              (double)(d->st.deferred - s0.deferred) / cand);
+      fflush(f);
+      fprintf(stderr, "N1 %g threads %d: %.3g collisions/s, %.3g candidates/s\n", sizes[si],
+              d->threads, coll / w, cand / w);
+      dg_dsmc_free(d);
+      dg_restitution_free(&r);
+      dg_mixture_free(&mx);
+    }
+  }
+  fclose(f);
+  return 0;
+}

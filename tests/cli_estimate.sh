@@ -1,0 +1,74 @@
+#!/bin/sh
+# cli_estimate.sh: `dustgas estimate` on the command line: the TSV contract, the unit
+# conversions of tau, HDF5 output, and its input errors (exit 2, file:line: key, no file).
+bin=${DG_BIN:-bin/dustgas}
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+pass() { echo "PASS $1"; }
+fail() { echo "FAIL $1: $2"; }
+scalar() { sed -n "s/^# $1 = //p" "$2"; }
+
+cat > "$dir/disk.ini" <<'INI'
+[disk]
+T_g_K = 287.5
+n_g_m3 = 3.7e13
+sigma_m = 2.385e-7
+dust_to_gas = 2.2e-3
+[material]
+rho_kg_m3 = 2315
+[collisions]
+epsilon = 0.63
+INI
+
+"$bin" estimate "$dir/disk.ini" > "$dir/out.tsv" 2> "$dir/err"; rc=$?
+missing=""
+for k in T_g_K n_g_m3 m_g_g_mol sigma_m rho_kg_m3 Y_Pa nu chi_J_m2 dust_to_gas epsilon b B T1_K \
+         W_ad_J bounce f_stick tau_s tau_h tau_yr sigma_c_m version; do
+  [ -n "$(scalar "$k" "$dir/out.tsv")" ] || missing="$missing $k"
+done
+if [ "$rc" -eq 0 ] && [ -z "$missing" ]; then pass "estimate writes every named scalar"
+else fail "estimate writes every named scalar" "rc=$rc missing:$missing $(cat "$dir/err")"; fi
+
+# tau_h = tau_s/3600 and tau_yr = tau_s/(365.25 d), to the 17 digits printed
+ok=$(awk -v s="$(scalar tau_s "$dir/out.tsv")" -v h="$(scalar tau_h "$dir/out.tsv")" \
+         -v y="$(scalar tau_yr "$dir/out.tsv")" 'BEGIN {
+  e1 = h * 3600 / s - 1; e2 = y * 365.25 * 86400 / s - 1
+  print (e1 < 1e-14 && e1 > -1e-14 && e2 < 1e-14 && e2 > -1e-14) ? "yes" : "no " e1 " " e2 }')
+[ "$ok" = yes ] && pass "tau in s, h and Julian years agree" || fail "tau in s, h and yr" "$ok"
+
+# the pair table: header then the monomer pair, then the extra pair when asked for
+"$bin" estimate "$dir/disk.ini" disk.pair_sigma2_m=1e-6 > "$dir/pair.tsv"
+rows=$(grep -v '^#' "$dir/pair.tsv" | wc -l)
+head=$(grep -v '^#' "$dir/pair.tsv" | head -n 1)
+w1=$(grep -v '^#' "$dir/pair.tsv" | sed -n 2p | cut -f4)
+if [ "$rows" -eq 3 ] && [ "$head" = "$(printf 'sigma_a_m\tsigma_b_m\tR_eff_m\tW_ad_J\tW_ad_over_T1\tbounce\tf_stick')" ] &&
+   awk -v a="$w1" -v b="$(scalar W_ad_J "$dir/out.tsv")" 'BEGIN { exit !((a/b - 1)^2 < 1e-18) }'; then
+  pass "pair table: monomer pair and the extra pair"
+else fail "pair table" "rows=$rows head='$head' w1=$w1"; fi
+
+# HDF5: the scalars as root attributes, the resolved scene with them
+"$bin" estimate "$dir/disk.ini" -o "$dir/out.h5" > /dev/null
+if h5dump -A "$dir/out.h5" 2>/dev/null | grep -q 'ATTRIBUTE "tau_s"' &&
+   h5dump -A "$dir/out.h5" | grep -q 'ATTRIBUTE "scene"'; then pass "estimate -o writes HDF5 attributes"
+else fail "estimate -o writes HDF5 attributes" "$(ls "$dir")"; fi
+
+# viscoelastic with the series beyond its range: the user is told
+"$bin" estimate "$dir/disk.ini" collisions.model=viscoelastic material.A_s=1e-9 > /dev/null 2> "$dir/err"
+grep -q "beyond the series' validity" "$dir/err" && pass "warns when the eps series is out of range" ||
+  fail "warns when the eps series is out of range" "$(cat "$dir/err")"
+
+# input errors: exit 2, the key named, no output file
+reject() { # name want [args...]
+  name=$1; want=$2; shift 2
+  out=$("$bin" estimate "$@" -o "$dir/bad.h5" 2>&1 >/dev/null); rc=$?
+  if [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -qF -- "$want" && [ ! -e "$dir/bad.h5" ]; then
+    pass "estimate rejects $name"
+  else fail "estimate rejects $name" "rc=$rc '$out' want '$want'"; fi
+}
+printf '[disk]\nT_g_K = 300\nn_g_m3 = 1e14\n[collisions]\nepsilon = 0.5\n' > "$dir/nosigma.ini"
+reject "a missing grain size" "disk.sigma_m: required key missing" "$dir/nosigma.ini"
+printf '[disk]\nT_g_K = -3\n' > "$dir/neg.ini"
+reject "a negative temperature" "neg.ini:2: disk.T_g_K:" "$dir/neg.ini"
+reject "an unknown drag law" "disk.drag: 'stokes' is not one of" "$dir/disk.ini" disk.drag=stokes
+reject "viscoelastic without A" "material.A_s" "$dir/disk.ini" collisions.model=viscoelastic
+reject "a bad Poisson ratio" "material.nu" "$dir/disk.ini" material.nu=0.7
+exit 0
