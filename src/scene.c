@@ -212,6 +212,16 @@ static int set_value(struct dg_scene *s, const struct key *k, const char *text, 
     return -1;
   }
   errno = 0;
+  if (k->type == T_ULONG) { /* seeds: every 64-bit value, exactly (strtod would round) */
+    unsigned long long u = strtoull(text, &end, 10);
+    while (end != text && isspace((unsigned char)*end)) end++;
+    if (end == text || *end || *text == '-' || errno == ERANGE) {
+      snprintf(why, nwhy, "'%s' is not %s", text, type_name(k));
+      return -1;
+    }
+    *(unsigned long *)field = (unsigned long)u;
+    return 0;
+  }
   double v = strtod(text, &end);
   while (end != text && isspace((unsigned char)*end)) end++;
   if (end == text || *end) {
@@ -235,7 +245,6 @@ static int set_value(struct dg_scene *s, const struct key *k, const char *text, 
   switch (k->type) {
   case T_DOUBLE: *(double *)field = v; break;
   case T_INT: *(int *)field = (int)v; break;
-  case T_ULONG: *(unsigned long *)field = (unsigned long)v; break;
   default: break;
   }
   return 0;
