@@ -13,7 +13,10 @@ set grid
 set xlabel "gas number density n_g [m^{-3}]"
 set ylabel "relaxation time {/Symbol t} = 1/(2{/Symbol g}_1) [h]"
 set y2label "{/Symbol t} [yr]"
-set link y2 via y/8766.0 inverse y*8766.0
+# y in hours, y2 the same range in years (log axes cannot be linked)
+set yrange [0.05:1e7]
+set logscale y2
+set y2range [0.05/8766.0:1e7/8766.0]
 set y2tics
 set format y2 "10^{%L}"
 set ytics nomirror

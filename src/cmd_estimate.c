@@ -2,7 +2,7 @@
  *
  * Output follows the TSV contract: "# name = value" scalars (every input parameter and every
  * result, units in the names), then a table of W_ad and f_stick per grain pair: the monomer
- * pair, and (sigma_1, disk.pair_sigma2_m) when that is set. -o OUT.h5 writes the same scalars
+ * with each species selected by output.species, and (sigma_1, disk.pair_sigma2_m) when set. -o OUT.h5 writes the same scalars
  * as attributes of the HDF5 root, with the resolved scene and the version. */
 #include <math.h>
 #include <stdio.h>
@@ -49,7 +49,7 @@ static int write_scalars(struct dg_h5 *h, const struct dg_scene *s,
   st |= put(h, "m1_kg", r->m1_kg);
   st |= put(h, "n1_m3", r->n1_m3);
   st |= put(h, "gamma01_SI", r->gamma01);
-  st |= put(h, "gamma1_s-1", r->gamma1_s);
+  st |= put(h, "gamma1_per_s", r->gamma1_s);
   st |= put(h, "xi01_SI", r->xi01);
   st |= put(h, "b", r->b);
   st |= put(h, "B", r->B);
@@ -120,12 +120,20 @@ int dg_cmd_estimate(int argc, char **argv) {
   }
   dg_tsv_preamble(stdout, "estimate", &s);
   st = write_scalars(h, &s, &r);
-  printf("sigma_a_m\tsigma_b_m\tR_eff_m\tW_ad_J\tW_ad_over_T1\tbounce\tf_stick\n");
-  double pairs[2][2] = {{s.disk.sigma_m, s.disk.sigma_m}, {s.disk.sigma_m, s.disk.pair_sigma2_m}};
-  for (int i = 0; i < (s.disk.pair_sigma2_m > 0 ? 2 : 1); i++) {
-    double sa = pairs[i][0], sb = pairs[i][1], R = 0.25 * sa * sb / (0.5 * (sa + sb));
+  /* W_ad per pair: the monomer with each species k selected by output.species (all species
+   * share T_1 at equipartition, and the normal impact energy of any pair at a common
+   * temperature T is exponential with mean T, NOTES.md 4), then (sigma_1, disk.pair_sigma2_m). */
+  printf("k_a\tk_b\tsigma_a_m\tsigma_b_m\tR_eff_m\tW_ad_J\tW_ad_over_T1\tbounce\tf_stick\n");
+  int K = s.mixture.distribution == DG_DIST_LIST ? 0 : s.mixture.kmax;
+  for (int k = 1; k <= K + 1; k++) {
+    int extra = k == K + 1;
+    if (extra ? !(s.disk.pair_sigma2_m > 0) : !dg_scene_species_selected(&s, k)) continue;
+    double sa = s.disk.sigma_m, sb = extra ? s.disk.pair_sigma2_m : sa * cbrt(k);
+    double R = 0.25 * sa * sb / (0.5 * (sa + sb));
     double W = dg_astro_wad(s.material.chi_J_m2, s.material.Y_Pa, s.material.nu, sa, sb);
-    printf("%.10g\t%.10g\t%.10g\t%.10g\t%.10g\t%d\t%.10g\n", sa, sb, R, W, W / r.T1_J,
+    if (extra) printf("1\tnan");
+    else printf("1\t%d", k);
+    printf("\t%.10g\t%.10g\t%.10g\t%.10g\t%.10g\t%d\t%.10g\n", sa, sb, R, W, W / r.T1_J,
            r.T1_J > W, -expm1(-W / r.T1_J));
   }
   if (fflush(stdout) || ferror(stdout)) {

@@ -42,10 +42,12 @@ static void usage(FILE *f) {
           "       dustgas sweep collect DIR -o TABLE.tsv [--h5 TABLE.h5]\n"
           "       dustgas sweep all MANIFEST [-d DIR] [-o TABLE.tsv] [--h5 TABLE.h5]\n\n"
           "A manifest is an INI file: [sweep] engine = estimate|steady|evolve|dsmc,\n"
-          "batch = points per job (64), description = text; and scene sections whose\n"
-          "values may be lists (a, b, c), linear ranges FROM:TO:COUNT or logarithmic\n"
-          "ranges FROM..TO:COUNT. The points are the Cartesian product, each with a stable\n"
-          "run id (a hash of its keys and values). DIR defaults to sweeps/work/<name>.\n"
+          "batch = points per job (64), description = text, row = none|first|last (a row\n"
+          "of the engine's table to add to the summary table); and scene sections whose\n"
+          "values may be lists (a, b, c), linear ranges FROM:TO:COUNT, logarithmic\n"
+          "ranges FROM..TO:COUNT or one quoted value (\"1-10,20\"). The points are the\n"
+          "Cartesian product, the last key fastest, each with a stable run id (a hash of\n"
+          "its keys and values). DIR defaults to sweeps/work/<name>.\n"
           "make sweep drives this through sweeps/run.sh with GNU Parallel.\n");
 }
 
@@ -91,18 +93,39 @@ static int run_point(int (*engine)(int, char **), const char *name, const char *
     argv[2 + a] = ov[a];
   }
   argv[argc] = NULL;
+  /* the engine's messages go to a scratch file too, so that the first one can be kept in
+   * the point file; they are passed on to our stderr afterwards */
+  FILE *err = tmpfile();
   fflush(stdout);
-  int saved = dup(STDOUT_FILENO);
+  fflush(stderr);
+  int saved = dup(STDOUT_FILENO), saved_err = err ? dup(STDERR_FILENO) : -1;
   if (saved < 0 || dup2(fd, STDOUT_FILENO) < 0) {
     st = dg_error_set(DG_EFAIL, "cannot redirect stdout: %s", strerror(errno));
   } else {
+    if (saved_err >= 0) dup2(fileno(err), STDERR_FILENO);
     int rc = engine(argc, argv);
-    /* the engine's own messages are on stderr; its status goes into the trailer */
+    fflush(stderr);
+    if (saved_err >= 0) dup2(saved_err, STDERR_FILENO);
+    char msg[512] = "";
+    if (err) {
+      rewind(err);
+      if (fgets(msg, sizeof msg, err)) msg[strcspn(msg, "\n")] = 0;
+    }
+    /* the engine's status (and first message) go into the trailer */
+    if (msg[0]) printf("# point_message = %s\n", msg);
     printf("# point_status = %d\n# point_done = %s\n", rc, j->run_id[p]);
     if (fflush(stdout) || ferror(stdout)) st = dg_error_set(DG_EFAIL, "%s: write failed", tmp);
     clearerr(stdout);
     dup2(saved, STDOUT_FILENO);
   }
+  if (err) {
+    char buf[4096];
+    size_t n;
+    rewind(err);
+    while ((n = fread(buf, 1, sizeof buf, err)) > 0) fwrite(buf, 1, n, stderr);
+    fclose(err);
+  }
+  if (saved_err >= 0) close(saved_err);
   if (saved >= 0) close(saved);
   if (close(fd)) st = dg_error_set(DG_EFAIL, "%s: write failed", tmp);
   for (int a = 0; a < j->naxis; a++) free(ov[a]);

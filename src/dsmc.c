@@ -22,7 +22,7 @@
 #include "dsmc.h"
 #include "rng.h"
 
-#define BATCH_DEFAULT 2048
+#define BATCH_DEFAULT 4096     /* candidates per batch, all threads together */
 #define SERIAL_BELOW 262144u    /* fewer grains: one thread (conflicts would dominate) */
 #define RAISE_MARGIN 1.02f      /* a raised bound sits this much above the speed seen */
 #define PI 3.14159265358979323846
@@ -193,7 +193,7 @@ static void init_velocities(struct dg_dsmc *d, double T0) {
 }
 
 static int threads_alloc(struct dg_dsmc *d) {
-  int fail = 0, C = d->opt.batch;
+  int fail = 0, C = (d->opt.batch + d->threads - 1) / d->threads;
   uint32_t H = 1;
   while (H < 8u * (uint32_t)C) H <<= 1;
   d->thr = xcalloc(d->threads, sizeof *d->thr, &fail);
@@ -326,7 +326,7 @@ double dg_dsmc_bytes(const struct dg_dsmc *d) {
   if (d->sqrt_akappa) b += 4.0 * d->K * d->K;
   if (d->coll_pairs) b += 8.0 * d->K * d->K * (1 + d->threads);
   uint32_t H = d->thr[0].hmask + 1;
-  b += d->threads * (64.0 * d->opt.batch + 8.0 * H + 12.0 * d->K);
+  b += 64.0 * d->opt.batch + d->threads * (8.0 * H + 12.0 * d->K);
   return b;
 }
 
@@ -636,7 +636,7 @@ void dg_dsmc_measure(struct dg_dsmc *d, double *T, double *a2) {
 static void plan(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop, struct batch *bt) {
   bt->done = d->t >= t_end || (stop && *stop);
   if (bt->done) return;
-  uint64_t cap = (uint64_t)bt->nthreads * d->opt.batch;
+  uint64_t cap = (uint64_t)d->opt.batch;
   double need = ceil((t_end - d->t) * d->R);
   uint64_t B = need < (double)cap ? (uint64_t)(need < 1 ? 1 : need) : cap;
   if (d->thermostat != DG_THERMO_EXACT && !d->opt.no_gas) {
@@ -728,6 +728,7 @@ static void merge_counts(struct dg_dsmc *d) {
 }
 
 int dg_dsmc_advance(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop) {
+  if (!isfinite(t_end)) return dg_error_set(DG_EINPUT, "dsmc: end time %g is not finite", t_end);
   struct dg_rng rng = rng_of(d);
   struct batch bt = {0};
   bt.nthreads = d->threads;

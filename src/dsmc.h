@@ -44,7 +44,8 @@ struct dg_dsmc_opts {
   int no_gas;         /* 1: no thermostat (homogeneous cooling) */
   int kernel;         /* DG_KERNEL_SAMPLED (default) or DG_KERNEL_PAPER */
   int pair_counts;    /* 1: count collisions by species pair (K^2 counters a thread) */
-  int batch;          /* candidates a thread takes per batch (0: 2048) */
+  int batch;          /* candidates per batch, all threads together (0: 4096); part of the
+                         algorithm (bounds are frozen within a batch), not of the threading */
 };
 
 /* Counters of a run (cumulative, restored by a restart). */

@@ -114,6 +114,7 @@ static int parse_values(struct dg_sweep_key *k, char *text, char *why, size_t nw
   } else if (push_value(k, text)) {
     return snprintf(why, nwhy, "out of memory"), -1;
   }
+  if (k->n == 0) return snprintf(why, nwhy, "no values"), -1;
   for (int i = 0; i < k->n; i++)
     for (int j = 0; j < i; j++)
       if (!strcmp(k->value[i], k->value[j]))
@@ -135,12 +136,12 @@ void dg_manifest_free(struct dg_manifest *m) {
 static int sweep_key(struct dg_manifest *m, const char *name, char *value, int line,
                      int *seen) {
   value = trim(value);
-  static const char *const names[] = {"engine", "batch", "description", NULL};
+  static const char *const names[] = {"engine", "batch", "description", "row", NULL};
   int i;
   for (i = 0; names[i] && strcmp(names[i], name); i++) {}
   if (!names[i])
     return dg_error_set(DG_EINPUT, "%s:%d: sweep.%s: unknown key (known: engine, batch, "
-                        "description)", m->path, line, name);
+                        "description, row)", m->path, line, name);
   if (seen[i])
     return dg_error_set(DG_EINPUT, "%s:%d: sweep.%s: given twice (first at line %d)", m->path,
                         line, name, seen[i]);
@@ -158,8 +159,13 @@ static int sweep_key(struct dg_manifest *m, const char *name, char *value, int l
       return dg_error_set(DG_EINPUT, "%s:%d: sweep.batch: '%s' is not a whole number >= 1",
                           m->path, line, value);
     m->batch = (int)v;
-  } else {
+  } else if (i == 2) {
     snprintf(m->description, sizeof m->description, "%s", value);
+  } else {
+    if (strcmp(value, "none") && strcmp(value, "first") && strcmp(value, "last"))
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.row: '%s' is not one of: none first last",
+                          m->path, line, value);
+    snprintf(m->row, sizeof m->row, "%s", value);
   }
   return DG_OK;
 }
@@ -167,6 +173,7 @@ static int sweep_key(struct dg_manifest *m, const char *name, char *value, int l
 int dg_manifest_load(struct dg_manifest *m, const char *path) {
   memset(m, 0, sizeof *m);
   m->batch = 64;
+  strcpy(m->row, "none");
   if (strlen(path) >= sizeof m->path)
     return dg_error_set(DG_EINPUT, "%.64s...: manifest path too long", path);
   strcpy(m->path, path);
@@ -185,7 +192,7 @@ int dg_manifest_load(struct dg_manifest *m, const char *path) {
   FILE *f = fopen(path, "r");
   if (!f) return dg_error_set(DG_EINPUT, "%s: cannot open manifest: %s", path, strerror(errno));
   char buf[4096], section[64] = "";
-  int line = 0, st = DG_OK, seen[3] = {0}, sweep_line = 0;
+  int line = 0, st = DG_OK, seen[4] = {0}, sweep_line = 0;
   while (fgets(buf, sizeof buf, f)) {
     line++;
     size_t len = strlen(buf);
@@ -275,6 +282,7 @@ int dg_manifest_load(struct dg_manifest *m, const char *path) {
   char b[32];
   snprintf(b, sizeof b, "%d", m->batch);
   h = fnv(h, b);
+  h = fnv(h, m->row);
   for (int i = 0; i < m->nkeys; i++) {
     h = fnv(h, m->keys[i].key);
     for (int j = 0; j < m->keys[i].n; j++) h = fnv(h, m->keys[i].value[j]);
@@ -351,20 +359,21 @@ int dg_manifest_validate(const struct dg_manifest *m) {
   int st = DG_OK;
   if (!s || !ov || !choice) { st = dg_error_set(DG_EFAIL, "out of memory"); goto done; }
   for (int i = 0; i < m->nkeys; i++) ov[i] = NULL;
-  /* each value on its own, so that an error names the line it is on */
-  for (int i = 0; i < m->nkeys && !st; i++)
-    for (int j = 0; j < m->keys[i].n && !st; j++) {
-      char buf[DG_SWEEP_KEY_MAX + 1100];
-      snprintf(buf, sizeof buf, "%s=%s", m->keys[i].key, m->keys[i].value[j]);
-      char *one = buf;
-      if (dg_scene_load(s, "/dev/null", 1, &one)) st = blame(m, "");
-    }
-  if (st) goto done;
-  /* then every point: rules that involve several keys, and the keys the engine needs */
   for (int i = 0; i < m->nkeys; i++) {
     ov[i] = malloc(DG_SWEEP_KEY_MAX + 1100);
     if (!ov[i]) { st = dg_error_set(DG_EFAIL, "out of memory"); goto done; }
   }
+  /* each value of each key, the other keys at their first value, so that an error in a
+   * single value names the line it is on */
+  for (int i = 0; i < m->nkeys && !st; i++)
+    for (int j = 0; j < m->keys[i].n && !st; j++) {
+      for (int q = 0; q < m->nkeys; q++)
+        snprintf(ov[q], DG_SWEEP_KEY_MAX + 1100, "%s=%s", m->keys[q].key,
+                 m->keys[q].value[q == i ? j : 0]);
+      if (dg_scene_load(s, "/dev/null", m->nkeys, ov)) st = blame(m, "");
+    }
+  if (st) goto done;
+  /* then every point: rules that involve several keys, and the keys the engine needs */
   for (long p = 0; p < m->npoints && !st; p++) {
     dg_manifest_choice(m, p, choice);
     for (int i = 0; i < m->nkeys; i++)
@@ -409,7 +418,26 @@ static void jobs_hash(const char *path, char hash[17]) {
   fclose(f);
 }
 
+/* A scene resolves mixture.list relative to the scene file; base.ini lives in the work
+ * folder, so a relative list path of the manifest is made absolute from the manifest's
+ * folder. (The run id keeps the value as written.) */
+static const char *resolved(const struct dg_manifest *m, const char *key, const char *v,
+                            char *buf, size_t n) {
+  if (strcmp(key, "mixture.list") || v[0] == '/' || !v[0]) return v;
+  char mdir[DG_PATH_MAX];
+  snprintf(mdir, sizeof mdir, "%s", m->path);
+  char *slash = strrchr(mdir, '/');
+  if (slash) *slash = 0;
+  else strcpy(mdir, ".");
+  char *abs = realpath(mdir, NULL);
+  if (!abs) return v;
+  snprintf(buf, n, "%s/%s", abs, v);
+  free(abs);
+  return buf;
+}
+
 int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
+  char rbuf[2 * DG_PATH_MAX];
   char path[DG_PATH_MAX + 64], hash[17], have[17];
   snprintf(hash, sizeof hash, "%016llx", m->hash);
   snprintf(path, sizeof path, "%s/points", dir);
@@ -430,7 +458,7 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
       last = k;
       lastlen = (size_t)(d - k);
     }
-    fprintf(a.f, "%s = %s\n", d + 1, m->keys[i].value[0]);
+    fprintf(a.f, "%s = %s\n", d + 1, resolved(m, k, m->keys[i].value[0], rbuf, sizeof rbuf));
   }
   if (dg_atomic_commit(&a)) return DG_EFAIL;
 
@@ -449,6 +477,7 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
   dg_tsv_scalar_str(f, "manifest_hash", hash);
   dg_tsv_scalar_str(f, "name", m->name);
   dg_tsv_scalar_str(f, "engine", m->engine);
+  dg_tsv_scalar_str(f, "row", m->row);
   fprintf(f, "# points = %ld\n# batches = %ld\n# batch_size = %d\n", m->npoints, nbatch,
           m->batch);
   fprintf(f, "run_id\tindex\tbatch");
@@ -467,7 +496,8 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
     dg_manifest_run_id(m, p, ids[p]);
     fprintf(f, "%s\t%ld\t%ld", ids[p], p, p / m->batch);
     for (int i = 0; i < m->nkeys; i++)
-      if (m->keys[i].n > 1) fprintf(f, "\t%s", m->keys[i].value[choice[i]]);
+      if (m->keys[i].n > 1)
+        fprintf(f, "\t%s", resolved(m, m->keys[i].key, m->keys[i].value[choice[i]], rbuf, sizeof rbuf));
     fprintf(f, "\n");
   }
   free(choice);
@@ -475,9 +505,10 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
   qsort(ids, (size_t)m->npoints, sizeof *ids, (int (*)(const void *, const void *))strcmp);
   for (long p = 1; p < m->npoints; p++)
     if (!strcmp(ids[p], ids[p - 1])) {
+      dg_error_set(DG_EFAIL, "%s: two points share run id %s", m->path, ids[p]);
       free(ids);
       dg_atomic_abort(&a);
-      return dg_error_set(DG_EFAIL, "%s: two points share run id %s", m->path, ids[p]);
+      return DG_EFAIL;
     }
   free(ids);
   return dg_atomic_commit(&a) ? DG_EFAIL : DG_OK;
@@ -513,6 +544,7 @@ int dg_jobs_read(struct dg_jobs *j, const char *dir) {
       sscanf(line, "# batches = %d", &j->nbatch);
       sscanf(line, "# name = %127s", j->name);
       sscanf(line, "# engine = %15s", j->engine);
+      sscanf(line, "# row = %7s", j->row);
       sscanf(line, "# manifest_hash = %16s", j->hash);
       continue;
     }
@@ -578,14 +610,57 @@ static void ps_free(struct point_scalars *p) {
 }
 
 /* The "# name = value" lines of a point file, but for the preamble's text. */
-static int ps_read(struct point_scalars *p, const char *path) {
+static int ps_add(struct point_scalars *p, const char *name, const char *value) {
+  char **nn = realloc(p->name, (size_t)(p->n + 1) * sizeof *nn);
+  if (nn) p->name = nn;
+  char **nv = realloc(p->value, (size_t)(p->n + 1) * sizeof *nv);
+  if (nv) p->value = nv;
+  if (!nn || !nv) return -1;
+  p->name[p->n] = xstrdup(name);
+  p->value[p->n] = xstrdup(value);
+  p->n++;
+  return 0;
+}
+
+/* The columns of one table row as scalars "<prefix><column>". */
+static void ps_add_row(struct point_scalars *p, const char *prefix, char *header, char *row) {
+  char *hs = NULL, *rs = NULL, *h = strtok_r(header, "\t", &hs), *v = strtok_r(row, "\t", &rs);
+  for (; h && v; h = strtok_r(NULL, "\t", &hs), v = strtok_r(NULL, "\t", &rs)) {
+    char name[256];
+    snprintf(name, sizeof name, "%s%s", prefix, h);
+    if (ps_add(p, name, v)) return;
+  }
+}
+
+/* The "# name = value" lines of a point file, but for the preamble's text; with row = first
+ * or last, also that row of the table (columns named first_<col> or last_<col>). */
+static int ps_read(struct point_scalars *p, const char *path, const char *row) {
   memset(p, 0, sizeof *p);
   FILE *f = fopen(path, "r");
   if (!f) return -1;
-  static const char *const skip[] = {"program", "version", "command", "scene", "point_done", NULL};
-  char line[4096];
+  static const char *const skip[] = {"program", "version", "command", "scene", "point_done",
+                                     "point_message", NULL};
+  static char line[1 << 16], header[1 << 16], last[1 << 16];
+  int state = 0; /* 0 before the table's header, 1 after it, 2 first row taken */
+  last[0] = 0;
   while (fgets(line, sizeof line, f)) {
-    if (line[0] != '#' || line[1] != ' ') continue;
+    if (line[0] != '#') {
+      line[strcspn(line, "\n")] = 0;
+      if (state == 0) {
+        strcpy(header, line);
+        state = 1;
+        continue;
+      }
+      strcpy(last, line);
+      if (state == 1 && !strcmp(row, "first")) {
+        static char h[1 << 16];
+        strcpy(h, header);
+        ps_add_row(p, "first_", h, line);
+      }
+      state = 2;
+      continue;
+    }
+    if (line[1] != ' ') continue;
     line[strcspn(line, "\n")] = 0;
     char *eq = strstr(line, " = ");
     if (!eq) continue;
@@ -595,23 +670,17 @@ static int ps_read(struct point_scalars *p, const char *path) {
     int s;
     for (s = 0; skip[s] && strcmp(skip[s], name); s++) {}
     if (skip[s]) continue;
-    char **nn = realloc(p->name, (size_t)(p->n + 1) * sizeof *nn);
-    if (nn) p->name = nn;
-    char **nv = realloc(p->value, (size_t)(p->n + 1) * sizeof *nv);
-    if (nv) p->value = nv;
-    if (!nn || !nv) break;
-    p->name[p->n] = xstrdup(name);
-    p->value[p->n] = xstrdup(value);
-    p->n++;
+    if (ps_add(p, name, value)) break;
   }
   fclose(f);
+  if (!strcmp(row, "last") && state == 2) ps_add_row(p, "last_", header, last);
   return 0;
 }
 
 static int h5_string_column(hid_t g, const char *name, long n, char *const *v) {
-  size_t w = 1;
+  size_t w = 1, rows = n > 0 ? (size_t)n : 1;
   for (long i = 0; i < n; i++) if (strlen(v[i]) + 1 > w) w = strlen(v[i]) + 1;
-  char *buf = calloc((size_t)n ? (size_t)n : 1, w);
+  char *buf = calloc(rows, w);
   if (!buf) return -1;
   for (long i = 0; i < n; i++) memcpy(buf + i * w, v[i], strlen(v[i]));
   hsize_t dim = (hsize_t)n;
@@ -704,7 +773,7 @@ int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
   char path[DG_PATH_MAX + 64], first_missing[17] = "";
   for (long p = 0; p < j.n; p++) {
     dg_sweep_point_path(path, sizeof path, dir, j.run_id[p]);
-    if (!dg_sweep_point_done(path, j.run_id[p]) || ps_read(&ps[p], path)) {
+    if (!dg_sweep_point_done(path, j.run_id[p]) || ps_read(&ps[p], path, j.row[0] ? j.row : "none")) {
       if (!missing++) snprintf(first_missing, sizeof first_missing, "%s", j.run_id[p]);
       continue;
     }

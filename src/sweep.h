@@ -1,6 +1,6 @@
 /* sweep.h: sweep manifests, their expansion into a job table, and collection of results.
  *
- * A manifest is an INI file: a [sweep] section (engine, batch, description) and scene
+ * A manifest is an INI file: a [sweep] section (engine, batch, description, row) and scene
  * sections whose values may be
  *   a single value          T_g_K = 300
  *   a list                  chi_J_m2 = 0.002, 0.025        (numbers or words)
@@ -37,6 +37,7 @@ struct dg_manifest {
   char engine[16];            /* estimate | steady | evolve | dsmc */
   int batch;                  /* points per job ([sweep] batch, default 64) */
   char description[512];
+  char row[8];                /* none | first | last: a table row to add to the summary */
   int nkeys;
   struct dg_sweep_key *keys;  /* every scene key, in manifest order */
   long npoints;               /* product of the value counts */
@@ -65,6 +66,7 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir);
 struct dg_jobs {
   char name[128], engine[16];
   char hash[17];
+  char row[8];                /* none | first | last */
   long n;                     /* points */
   int nbatch;
   int naxis;
@@ -81,7 +83,10 @@ int dg_sweep_point_done(const char *path, const char *run_id);
 /* Path of a point file: dir/points/<id>.tsv */
 void dg_sweep_point_path(char *buf, size_t n, const char *dir, const char *run_id);
 
-/* Gather every point of dir into one table: TSV at `tsv` and, if h5 is not NULL, HDF5
+/* Gather every point of dir into one table: run_id, the swept keys, the engine's "# name =
+ * value" scalars (and, with [sweep] row = first or last, the columns of that row of the
+ * engine's table as first_<col> / last_<col>), point_status. TSV at `tsv` and, if h5 is not
+ * NULL, HDF5
  * (/columns/<name> datasets), both written atomically. DG_EFAIL if a point is missing. */
 int dg_sweep_collect(const char *dir, const char *tsv, const char *h5);
 

@@ -30,6 +30,7 @@ FNR == 1 { h = 0; sw = name(FILENAME) }
   rows[++n] = row "\t" s "\t" um "\t" st
   g = sw "\tT_g_K = " $c["T_g_K"]
   if (sw == "mmsn") g = sw "\tall radii"
+  if (sw == "bounce-map") g = sw "\tall T_g"
   if (sw == "cloud") g = sw "\tT_g_K = " $c["T_g_K"]
   if (um != "nan") {
     if (!(g in lo) || s + 0 < lo[g] + 0) lo[g] = s

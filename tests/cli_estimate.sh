@@ -35,15 +35,21 @@ ok=$(awk -v s="$(scalar tau_s "$dir/out.tsv")" -v h="$(scalar tau_h "$dir/out.ts
   print (e1 < 1e-14 && e1 > -1e-14 && e2 < 1e-14 && e2 > -1e-14) ? "yes" : "no " e1 " " e2 }')
 [ "$ok" = yes ] && pass "tau in s, h and Julian years agree" || fail "tau in s, h and yr" "$ok"
 
-# the pair table: header then the monomer pair, then the extra pair when asked for
-"$bin" estimate "$dir/disk.ini" disk.pair_sigma2_m=1e-6 > "$dir/pair.tsv"
+# the pair table: header, the monomer with each species (here k = 1..3), then the extra pair
+"$bin" estimate "$dir/disk.ini" disk.pair_sigma2_m=1e-6 mixture.kmax=3 > "$dir/pair.tsv"
 rows=$(grep -v '^#' "$dir/pair.tsv" | wc -l)
 head=$(grep -v '^#' "$dir/pair.tsv" | head -n 1)
-w1=$(grep -v '^#' "$dir/pair.tsv" | sed -n 2p | cut -f4)
-if [ "$rows" -eq 3 ] && [ "$head" = "$(printf 'sigma_a_m\tsigma_b_m\tR_eff_m\tW_ad_J\tW_ad_over_T1\tbounce\tf_stick')" ] &&
-   awk -v a="$w1" -v b="$(scalar W_ad_J "$dir/out.tsv")" 'BEGIN { exit !((a/b - 1)^2 < 1e-18) }'; then
-  pass "pair table: monomer pair and the extra pair"
-else fail "pair table" "rows=$rows head='$head' w1=$w1"; fi
+w1=$(grep -v '^#' "$dir/pair.tsv" | sed -n 2p | cut -f6)
+kb=$(grep -v '^#' "$dir/pair.tsv" | tail -n +2 | cut -f2 | tr '\n' ' ')
+"$bin" estimate "$dir/disk.ini" mixture.kmax=3 > "$dir/k3.tsv"
+if [ "$rows" -eq 5 ] && [ "$kb" = "1 2 3 nan " ] &&
+   [ "$head" = "$(printf 'k_a\tk_b\tsigma_a_m\tsigma_b_m\tR_eff_m\tW_ad_J\tW_ad_over_T1\tbounce\tf_stick')" ] &&
+   awk -v a="$w1" -v b="$(scalar W_ad_J "$dir/k3.tsv")" 'BEGIN { exit !((a/b - 1)^2 < 1e-18) }'; then
+  pass "pair table: the monomer with each species, and the extra pair"
+else fail "pair table" "rows=$rows kb='$kb' head='$head' w1=$w1"; fi
+# output.species selects the partners
+n=$("$bin" estimate "$dir/disk.ini" mixture.kmax=50 output.species=1,10-12 | grep -v '^#' | tail -n +2 | cut -f2 | tr '\n' ' ')
+[ "$n" = "1 10 11 12 " ] && pass "output.species selects the pair partners" || fail "output.species selects partners" "'$n'"
 
 # HDF5: the scalars as root attributes, the resolved scene with them
 "$bin" estimate "$dir/disk.ini" -o "$dir/out.h5" > /dev/null

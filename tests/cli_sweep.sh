@@ -67,7 +67,7 @@ if [ "${DG_QUICK:-0}" != 1 ]; then
   cat > "$dir/big.ini" <<'INI'
 [sweep]
 engine = estimate
-batch = 4
+batch = 100
 [disk]
 T_g_K = 30..3000:20
 n_g_m3 = 1e14
@@ -76,37 +76,56 @@ sigma_m = 1e-9..1e-5:40
 epsilon = 0.3, 0.6, 0.9
 INI
   "$bin" sweep all "$dir/big.ini" -d "$dir/work-ref" -o "$dir/big-ref.tsv" || fail "reference sweep" "rc=$?"
-  setsid sh "$top/sweeps/run.sh" "$dir/big.ini" 2>/dev/null &
+  # a wrapper binary that makes every batch take 0.4 s while DG_SLOW=1, so the kill at 1.5 s
+  # lands mid-run (24 batches on 2 jobs take about 5 s); the same wrapper runs the rerun
+  printf '#!/bin/sh\n[ "${DG_SLOW:-0}" = 1 ] && [ "$2" = run ] && sleep 0.4\nexec "%s" "$@"\n' "$bin" > "$dir/slowbin"
+  chmod +x "$dir/slowbin"
+  DG_BIN="$dir/slowbin" DG_SLOW=1 setsid sh "$top/sweeps/run.sh" "$dir/big.ini" 2>/dev/null &
   pid=$!
-  sleep 1
-  kill -TERM -- "-$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+  sleep 1.5
+  kill -s TERM -- "-$pid" 2>/dev/null || /bin/kill -s TERM -- "-$pid"; wait "$pid" 2>/dev/null
   done_before=$(ls "$dir/work/big/points" 2>/dev/null | grep -vc tmp)
-  run "$dir/big.ini"; rc=$?
+  DG_BIN="$dir/slowbin" run "$dir/big.ini"; rc=$?
   if [ "$rc" -eq 0 ] && cmp -s "$dir/tables/big.tsv" "$dir/big-ref.tsv"; then
-    pass "kill -TERM of the run at 1 s ($done_before of 2400 points done), rerun: same table as a serial run"
+    if [ "$done_before" -gt 0 ] && [ "$done_before" -lt 2400 ]; then
+      pass "kill -TERM of the run mid-way ($done_before of 2400 points done), rerun: same table as a serial run"
+    else fail "kill mid-way" "the kill did not land mid-run: $done_before of 2400 points done"; fi
   else fail "kill and rerun" "rc=$rc done_before=$done_before $(cat "$dir/run.err")"; fi
 fi
 
 # --- a point that fails is recorded, not retried forever; the sweep still completes
-cat > "$dir/visco.ini" <<'INI'
+cat > "$dir/fails.ini" <<'INI'
+; the second point names a size-distribution file that does not exist: the engine fails there
 [sweep]
 engine = estimate
 [disk]
 T_g_K = 287.5
 n_g_m3 = 3.7e13
 sigma_m = 2.385e-7
-dust_to_gas = 2.2e-3
-[material]
-rho_kg_m3 = 2315
-A_s = 3e-10, 3e-9
+[mixture]
+distribution = power, list
+list = no-such-file.txt
 [collisions]
-model = viscoelastic
+epsilon = 0.5
 INI
-run "$dir/visco.ini"; rc=$?
-st=$(col "$dir/tables/visco.tsv" point_status | tr '\n' ' ')
-if [ "$rc" -eq 0 ] && [ "$st" = "0 1 " ] && grep -q '^# failed_points = 1' "$dir/tables/visco.tsv"; then
+run "$dir/fails.ini"; rc=$?
+st=$(col "$dir/tables/fails.tsv" point_status | tr '\n' ' ')
+if [ "$rc" -eq 0 ] && [ "$st" = "0 2 " ] && grep -q '^# failed_points = 1' "$dir/tables/fails.tsv"; then
   pass "a failing point is recorded with its status"
 else fail "a failing point is recorded" "rc=$rc status='$st'"; fi
+grep -q "^# point_message = .*no-such-file.txt" "$dir"/work/fails/points/*.tsv &&
+  pass "the failing point keeps the engine's message" || fail "the failing point keeps its message" "none"
+run "$dir/fails.ini"; rc=$?
+[ "$rc" -eq 0 ] && ! grep -q "no-such-file" "$dir/run.err" && pass "a recorded failure is not retried" ||
+  fail "a recorded failure is not retried" "rc=$rc $(cat "$dir/run.err")"
+# a size-distribution file named relative to the manifest is found from the work folder
+mkdir -p "$dir/m"
+printf '1 1\n2 0.1\n3 0.02\n' > "$dir/m/sizes.txt"
+sed 's/no-such-file.txt/sizes.txt/; s/^distribution = power, list/distribution = list/' "$dir/fails.ini" > "$dir/m/listed.ini"
+run "$dir/m/listed.ini"; rc=$?
+st=$(col "$dir/tables/listed.tsv" point_status 2>/dev/null)
+[ "$rc" -eq 0 ] && [ "$st" = 0 ] && pass "mixture.list relative to the manifest" ||
+  fail "mixture.list relative to the manifest" "rc=$rc status=$st $(cat "$dir/run.err")"
 
 # --- a bad manifest stops everything before anything runs
 printf '[sweep]\nengine = estimate\n[disk]\nsigma_m = 1e-6\nT_g_K = 300:100\n' > "$dir/bad.ini"

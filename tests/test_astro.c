@@ -135,6 +135,18 @@ static void test_mass_ratio_and_K(void) {
           (1 - eps) / 2;
   }
   CHECK_REL(r.xi01, xi, 1e-13, "xi_01 summed over three sizes");
+  /* sigma_c with the ratio by mass: n_1 = 0.01 n_g m_g/m_1 changes with sigma, so
+   * b = (m_1/(0.01 m_g)) sqrt(2 m_g/m_1) 2/(1 - eps^2); T_1 = W_ad at the returned size */
+  char *d[] = {o1, o2};
+  dg_astro_estimate(scene(BASE, 2, d), &r);
+  double sc = r.sigma_c_m, m1c = 2315 * M_PI / 6 * pow(sc, 3);
+  double b = (m1c / (0.01 * m_g)) * sqrt(2 * m_g / m1c) * 2 / ((1 - eps) * (1 + eps));
+  double x = cubic_ld(b), T1 = x * x * kB * 287.5;
+  double W = 0.09 * pow(M_PI, 5.0 / 3) * pow(0.0137, 5.0 / 3) * pow(sc / 4, 4.0 / 3) *
+             pow(1.5 * (1 - 0.0625) / 1.7e9, 2.0 / 3);
+  CHECK(r.sigma_c_status == 0 && fabs(T1 / W - 1) < 1e-9,
+        "sigma_c with dust_to_gas by mass: T_1 = W_ad there (hand)", "sigma_c %.6g m T1/W - 1 = %.3g",
+        sc, T1 / W - 1);
 }
 
 /* sigma_c: at the root T_1 = W_ad, checked with the hand formulas at the returned size. */

@@ -156,6 +156,58 @@ static void test_job_table(void) {
   dg_jobs_free(&j);
 }
 
+/* collect: fake point files with known scalars, then the table read back */
+static void test_collect(void) {
+  struct dg_manifest m;
+  int lst = load_text(&m, "[sweep]\nengine = estimate\n[disk]\nsigma_m = 1e-7\nn_g_m3 = 1e14\n"
+                          "T_g_K = 10:30:3\ndrag = paper, epstein_diffuse\n[collisions]\nepsilon = 0.5\n");
+  CHECK(lst == 0, "collect fixture manifest loads", "%s", lst ? dg_error_message() : "ok");
+  if (lst) return;
+  char work[128], tsv[160], h5[160], pp[256], text[256];
+  snprintf(work, sizeof work, "%s/collect", dir);
+  snprintf(tsv, sizeof tsv, "%s/c.tsv", dir);
+  snprintf(h5, sizeof h5, "%s/c.h5", dir);
+  dg_sweep_expand(&m, work);
+  struct dg_jobs j;
+  dg_jobs_read(&j, work);
+  for (long p = 0; p < j.n; p++) {
+    dg_sweep_point_path(pp, sizeof pp, work, j.run_id[p]);
+    snprintf(text, sizeof text, "# program = dustgas\n# b = %ld.5\n# word = w%ld\nk\tx\n1\t2\n"
+             "# point_status = %d\n# point_done = %s\n", p, p, p == 4, j.run_id[p]);
+    write_file(pp, text);
+  }
+  int st = dg_sweep_collect(work, tsv, h5);
+  CHECK(st == 0, "collect writes the table", "%s", st ? dg_error_message() : "ok");
+  FILE *f = fopen(tsv, "r");
+  char line[512], want[256];
+  int row = -1, good = 0, failed_line = 0;
+  while (f && fgets(line, sizeof line, f)) {
+    if (!strcmp(line, "# failed_points = 1\n")) failed_line = 1;
+    if (line[0] == '#') continue;
+    if (row < 0) {
+      good += !strcmp(line, "run_id\tdisk.T_g_K\tdisk.drag\tb\tword\tpoint_status\n");
+    } else {
+      int ch[5];
+      dg_manifest_choice(&m, row, ch);
+      if (row == 4) snprintf(want, sizeof want, "%s\t%s\t%s\tnan\tnan\t1\n", j.run_id[row],
+                             m.keys[2].value[ch[2]], m.keys[3].value[ch[3]]);
+      else snprintf(want, sizeof want, "%s\t%s\t%s\t%d.5\tw%d\t0\n", j.run_id[row],
+                    m.keys[2].value[ch[2]], m.keys[3].value[ch[3]], row, row);
+      good += !strcmp(line, want);
+    }
+    row++;
+  }
+  if (f) fclose(f);
+  CHECK(good == 7 && row == 6 && failed_line, "table rows: run id, swept values, scalars, status",
+        "%d of 7 lines as expected, %d rows, failed line %d", good, row, failed_line);
+  char cmd[512];
+  snprintf(cmd, sizeof cmd, "h5dump -d /columns/b %s 2>/dev/null | grep -q '0.5, 1.5, 2.5, 3.5, nan, 5.5' && "
+           "h5dump -d /columns/word %s 2>/dev/null | grep -q '\"w5\"'", h5, h5);
+  CHECK(system(cmd) == 0, "HDF5 columns: numbers as doubles, words as text", "%s", h5);
+  dg_jobs_free(&j);
+  dg_manifest_free(&m);
+}
+
 /* reject NAME, manifest text, the "file:line: key" the message must start with */
 static void reject(const char *name, const char *text, int line, const char *key,
                    const char *why) {
@@ -230,6 +282,7 @@ int main(void) {
   snprintf(path, sizeof path, "%s/m.ini", dir);
   test_expansion();
   test_job_table();
+  test_collect();
   test_rejections();
   test_malformed();
   char cmd[128];
