@@ -22,7 +22,9 @@
 #include "dsmc.h"
 #include "rng.h"
 
-#define BATCH_DEFAULT 4096     /* candidates per batch, all threads together */
+#define BATCH_MAX 65536u        /* candidates per batch, all threads together: N/16 within */
+#define BATCH_MIN 512u          /* these bounds (depends on N only, never on the threads) */
+#define PREFETCH 12             /* candidates ahead whose grains are prefetched */
 #define SERIAL_BELOW 262144u    /* fewer grains: one thread (conflicts would dominate) */
 #define RAISE_MARGIN 1.02f      /* a raised bound sits this much above the speed seen */
 #define PI 3.14159265358979323846
@@ -222,7 +224,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   struct dg_dsmc *d = calloc(1, sizeof *d);
   if (!d) return dg_error_set(DG_EFAIL, "dsmc: out of memory");
   if (o) d->opt = *o;
-  if (d->opt.batch <= 0) d->opt.batch = BATCH_DEFAULT;
+
   double n1 = mx->n[0];
   /* N_k = floor(N1 n_k / n1); the 1e-12 guards against n_k = k^-3 rounding just below. */
   int K = 0;
@@ -242,6 +244,10 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
                         (unsigned long long)N);
   }
   d->K = K, d->N = N, d->T_g = mx->T_g, d->V = p->N1 / n1;
+  if (d->opt.batch <= 0) {
+    uint64_t b = N / 16;
+    d->opt.batch = (int)(b < BATCH_MIN ? BATCH_MIN : b > BATCH_MAX ? BATCH_MAX : b);
+  }
   d->thermostat = p->thermostat, d->h = p->h, d->seed = p->seed;
   d->threads = p->threads < 1 ? 1 : p->threads;
   if (N < SERIAL_BELOW) d->threads = 1;
@@ -443,8 +449,6 @@ static void phase_draw(const struct dg_dsmc *d, struct dg_dsmc_thread *th,
     }
     a += (uint32_t)d->off[i];
     th->ga[c] = a, th->gb[c] = b, th->code[c] = code;
-    __builtin_prefetch(d->g + a, 1, 3);
-    __builtin_prefetch(d->g + b, 1, 3);
     if (hashed) {
       hset_put(th->hash, th->hmask, a);
       hset_put(th->hash, th->hmask, b);
@@ -466,8 +470,16 @@ static void phase_run(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int ti
                       const struct batch *bt) {
   th->ndefer = 0;
   int dirty = 0;
+  for (int c = 0; c < PREFETCH && c < th->len; c++) {
+    __builtin_prefetch(d->g + th->ga[c], 1, 3);
+    __builtin_prefetch(d->g + th->gb[c], 1, 3);
+  }
   for (int c = 0; c < th->len; c++) {
     uint32_t a = th->ga[c], b = th->gb[c];
+    if (c + PREFETCH < th->len) {
+      __builtin_prefetch(d->g + th->ga[c + PREFETCH], 1, 3);
+      __builtin_prefetch(d->g + th->gb[c + PREFETCH], 1, 3);
+    }
     if (tid > 0) {
       int clash = 0;
       for (int s = 0; s < tid && !clash; s++) {

@@ -75,9 +75,9 @@ struct single_ctx {
 };
 static double single_phi(double u, void *p) {
   const struct single_ctx *c = p;
-  double Tg = c->mx->T_g, T1 = Tg * exp(u);
-  return log(cooling_monomer(c->mx, c->r, c->akappa, T1)) -
-         log(2 * c->mx->gamma[0] * Tg * -expm1(u));
+  double Tg = c->mx->T_g, T1 = Tg * exp(u), Q = cooling_monomer(c->mx, c->r, c->akappa, T1);
+  /* two logs, so that 2 gamma_1 T_g (1 - e^u) cannot underflow in any units */
+  return Q > 0 ? log(Q) - log(2 * c->mx->gamma[0] * Tg) - log(-expm1(u)) : NAN;
 }
 
 /* Elastic grains (eps = 1, or viscoelastic with akappa = 0) do not cool: T_k = T_g. */
@@ -92,19 +92,27 @@ int dg_steady_single(const struct dg_mixture *mx, const struct dg_restitution *r
   if (elastic(r, akappa)) return *T1 = mx->T_g, DG_OK;
   if (!(mx->gamma[0] > 0))
     return dg_error_set(DG_EINPUT, "no steady state without gas drag (gas.gamma01 = 0)");
-  double hi = -1e-300, lo = -1;
-  while (single_phi(lo, &c) > 0) {
+  double hi = -1e-300, lo = -1, phi_lo, phi_hi = single_phi(hi, &c);
+  while ((phi_lo = single_phi(lo, &c)) > 0) {
     if ((lo *= 2) < -1e4)
       return dg_error_set(DG_EFAIL, "EqT1: no root with T1/T_g above e^-10000");
   }
+  if (!(phi_lo < 0 && phi_hi > 0)) /* NaN: the cooling rate is not positive somewhere */
+    return dg_error_set(DG_EFAIL,
+                        "EqT1: the cooling rate is not positive for T1 in [%g, %g] T_g (a "
+                        "viscoelastic series beyond its range? try viscoelastic = exact)",
+                        exp(lo), exp(hi));
   gsl_function F = {single_phi, &c};
   gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-  gsl_root_fsolver_set(s, &F, lo, hi);
+  if (gsl_root_fsolver_set(s, &F, lo, hi)) {
+    gsl_root_fsolver_free(s);
+    return dg_error_set(DG_EFAIL, "EqT1: no bracket");
+  }
   int status = GSL_CONTINUE;
   for (int it = 0; it < 500 && status == GSL_CONTINUE; it++) {
     gsl_root_fsolver_iterate(s);
     status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s),
-                                    1e-15, 0);
+                                    1e-15, 4e-16);
   }
   double u = gsl_root_fsolver_root(s);
   gsl_root_fsolver_free(s);
