@@ -253,7 +253,11 @@ static int critical_size(struct astro_ctx *c, double lo, double hi, double *sc, 
   for (int i = 0; i <= NGRID; i++) {
     x[i] = log(lo) + (log(hi) - log(lo)) * i / NGRID;
     g[i] = sc_f(x[i], &a);
-    if (a.status) return dg_error_set(DG_EFAIL, "estimate: T_1 failed at sigma = %g m", exp(x[i]));
+    if (a.status) {
+      char why[512];
+      snprintf(why, sizeof why, "%s", dg_error_message());
+      return dg_error_set(DG_EFAIL, "estimate: T_1 failed at sigma = %g m: %s", exp(x[i]), why);
+    }
     if (i > 0 && (g[i - 1] > 0) != (g[i] > 0)) {
       changes++;
       if (first < 0) first = i - 1;

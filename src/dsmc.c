@@ -33,7 +33,7 @@ static int chunks_build(struct dg_dsmc *d);
 
 struct dg_dsmc_thread {
   uint32_t *ga, *gb, *code;     /* the batch piece: grains and pair code of each candidate */
-  uint32_t *wacc, *wcos, *wphi; /* its acceptance, cos theta and azimuth words */
+  uint32_t *wacc, *wphi;        /* its acceptance and azimuth words */
   float *z[6];                  /* its OU noise: three normals for each grain */
   uint32_t *w[4];               /* scratch words */
   uint32_t *defer;              /* positions deferred in phase B */
@@ -65,11 +65,7 @@ static inline int hset_has(const uint32_t *h, uint32_t mask, uint32_t g) {
   return 0;
 }
 
-static struct dg_rng rng_of(const struct dg_dsmc *d) {
-  struct dg_rng r;
-  dg_rng_init(&r, d->seed);
-  return r;
-}
+static struct dg_rng rng_of(const struct dg_dsmc *d) { return d->rng; }
 
 /* The Ornstein-Uhlenbeck factors over dt for species j: v <- f v + s z, z ~ N(0, I),
  * f = exp(-gamma dt), s^2 = (T_g/m)(1 - f^2). 1 - f^2 comes from expm1 so that it keeps its
@@ -203,7 +199,7 @@ static int threads_alloc(struct dg_dsmc *d) {
   for (int t = 0; t < d->threads; t++) {
     struct dg_dsmc_thread *th = &d->thr[t];
     th->ga = xcalloc(C, 4, &fail), th->gb = xcalloc(C, 4, &fail);
-    th->wacc = xcalloc(C, 4, &fail), th->wcos = xcalloc(C, 4, &fail);
+    th->wacc = xcalloc(C, 4, &fail);
     th->wphi = xcalloc(C, 4, &fail);
     for (int c = 0; c < 6; c++) th->z[c] = xcalloc(C, 4, &fail);
     for (int c = 0; c < 4; c++) th->w[c] = xcalloc(C, 4, &fail);
@@ -249,6 +245,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
     d->opt.batch = (int)(b < BATCH_MIN ? BATCH_MIN : b > BATCH_MAX ? BATCH_MAX : b);
   }
   d->thermostat = p->thermostat, d->h = p->h, d->seed = p->seed;
+  dg_rng_init(&d->rng, d->seed);
   d->threads = p->threads < 1 ? 1 : p->threads;
   if (N < SERIAL_BELOW) d->threads = 1;
   d->r = r;
@@ -312,7 +309,7 @@ void dg_dsmc_free(struct dg_dsmc *d) {
     for (int t = 0; t < d->threads; t++) {
       struct dg_dsmc_thread *th = &d->thr[t];
       free(th->ga), free(th->gb), free(th->code), free(th->defer);
-      free(th->wacc), free(th->wcos), free(th->wphi);
+      free(th->wacc), free(th->wphi);
       for (int c = 0; c < 6; c++) free(th->z[c]);
       for (int c = 0; c < 4; c++) free(th->w[c]);
       free(th->hash), free(th->dirty), free(th->vseen);
@@ -360,7 +357,6 @@ static inline void note_speed(const struct dg_dsmc *d, struct dg_dsmc_thread *th
 /* Candidate c of the thread's piece (number n, time t): grains a (species i), b (species k). */
 static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int cx, uint64_t n,
                       double t) {
-  (void)n;
   uint32_t code = th->code[cx];
   int i = (int)(code >> 16), k = (int)(code & 0xffff);
   struct dg_grain *A = d->g + th->ga[cx], *Bg = d->g + th->gb[cx];
@@ -387,7 +383,9 @@ static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int cx
   float u = dg_u01f(th->wacc[cx]) * vs, e[3];
   if (d->opt.kernel == DG_KERNEL_PAPER) {
     /* e uniform on the sphere, accepted with probability |g.e| / (vmax_i + vmax_k). */
-    dg_unit_vector(th->wcos[cx], th->wphi[cx], e);
+    uint32_t w3[4];
+    dg_rng_block(&d->rng, n, 3, DG_RNG_CAND, w3);
+    dg_unit_vector(w3[0], th->wphi[cx], e);
     float ge = fabsf(g[0] * e[0] + g[1] * e[1] + g[2] * e[2]);
     if (ge > vs) th->st.overshoots++;
     if (u >= ge) goto store;
@@ -397,7 +395,9 @@ static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int cx
     float gn = sqrtf(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
     if (gn > vs) th->st.overshoots++;
     if (u >= gn) goto store;
-    float c = sqrtf(dg_u01f(th->wcos[cx])), sn = sqrtf(fmaxf(0.0f, 1 - c * c));
+    uint32_t w3[4];
+    dg_rng_block(&d->rng, n, 3, DG_RNG_CAND, w3);
+    float c = sqrtf(dg_u01f(w3[0])), sn = sqrtf(fmaxf(0.0f, 1 - c * c));
     float phi = 6.283185307179586f * (float)(th->wphi[cx] >> 8) * 0x1p-24f;
     float cp = cosf(phi) * sn, sp = sinf(phi) * sn;
     float nx = g[0] / gn, ny = g[1] / gn, nz = g[2] / gn;
@@ -454,13 +454,14 @@ static void phase_draw(const struct dg_dsmc *d, struct dg_dsmc_thread *th,
       hset_put(th->hash, th->hmask, b);
     }
   }
-  dg_rng_fill(rng, th->n0, len, 3, DG_RNG_CAND, th->wacc, th->wcos, th->wphi, w[3]);
+  /* block 2: words 0, 1 the last OU normals, word 2 the acceptance, word 3 the azimuth; block 1
+   * four OU normals; block 3 (drawn only on acceptance) |cos theta| of the direction. */
+  dg_rng_fill(rng, th->n0, len, 2, DG_RNG_CAND, w[0], w[1], th->wacc, th->wphi);
   if (d->thermostat == DG_THERMO_EXACT) {
+    dg_normals_fill(len, w[0], w[1], th->z[4], th->z[5]);
     dg_rng_fill(rng, th->n0, len, 1, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
     dg_normals_fill(len, w[0], w[1], th->z[0], th->z[1]);
     dg_normals_fill(len, w[2], w[3], th->z[2], th->z[3]);
-    dg_rng_fill(rng, th->n0, len, 2, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
-    dg_normals_fill(len, w[0], w[1], th->z[4], th->z[5]);
   }
 }
 

@@ -28,6 +28,7 @@
 #include <stdint.h>
 
 #include "dustgas.h"
+#include "rng.h"
 
 /* One grain: velocity and, for the exact thermostat, the time it was last brought up to
  * date, in ticks of dg_dsmc.tick since dg_dsmc.t_base. */
@@ -82,6 +83,7 @@ struct dg_dsmc {
   float *sqrt_akappa;    /* viscoelastic: sqrt(A kappa_ki^(2/5)), K x K */
   struct dg_dsmc_opts opt;
   unsigned long seed;
+  struct dg_rng rng;     /* the streams of the seed */
   int threads;
   struct dg_grain *g;    /* the grains */
 

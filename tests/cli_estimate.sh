@@ -57,9 +57,10 @@ if h5dump -A "$dir/out.h5" 2>/dev/null | grep -q 'ATTRIBUTE "tau_s"' &&
    h5dump -A "$dir/out.h5" | grep -q 'ATTRIBUTE "scene"'; then pass "estimate -o writes HDF5 attributes"
 else fail "estimate -o writes HDF5 attributes" "$(ls "$dir")"; fi
 
-# viscoelastic with the series beyond its range: the user is told
+# viscoelastic with the series beyond its range: the user is told (a warning, or, where the
+# series gives no positive cooling rate at all, an error), and pointed to the exact model
 "$bin" estimate "$dir/disk.ini" collisions.model=viscoelastic material.A_s=1e-9 > /dev/null 2> "$dir/err"
-grep -q "beyond the series' validity" "$dir/err" && pass "warns when the eps series is out of range" ||
+grep -q "viscoelastic = exact" "$dir/err" && pass "warns when the eps series is out of range" ||
   fail "warns when the eps series is out of range" "$(cat "$dir/err")"
 
 # input errors: exit 2, the key named, no output file
