@@ -8,8 +8,11 @@ VERSION  := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
 PKGS     := gsl hdf5 inih
 PKGCFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 # GSL calls its CBLAS through cblas_*: OpenBLAS instead of the reference gslcblas makes the
-# dense LU of the Newton solve (steady.c) about 10x faster.
-PKGLIBS   = $(patsubst -lgslcblas,-lopenblas,$(shell pkg-config --libs $(PKGS) 2>/dev/null))
+# dense LU of the Newton solve (steady.c) about 10x faster. The serial build: the threaded
+# one keeps worker threads spinning, which costs the DSMC threads their cores.
+BLASDIR  := /usr/lib/$(shell $(CC) -print-multiarch)/openblas-serial
+PKGLIBS   = $(patsubst -lgslcblas,-L$(BLASDIR) -Wl$(comma)-rpath$(comma)$(BLASDIR) -lopenblas,$(shell pkg-config --libs $(PKGS) 2>/dev/null))
+comma    := ,
 CFLAGS   ?= -O2 -march=x86-64-v2 -g
 CFLAGS   += -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Wpedantic -fopenmp $(SAN) $(PKGCFLAGS)
 LDLIBS   += $(PKGLIBS) -lm

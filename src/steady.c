@@ -13,10 +13,6 @@
 
 #include "dustgas.h"
 
-/* OpenBLAS (linked in place of gslcblas, see Makefile) spins its threads while waiting; on a
- * shared 2-core machine one thread is faster for K up to a few thousand. */
-void openblas_set_num_threads(int);
-
 /* Eq. x. The printed closed form (Eq. x2) fails for b > 2.598 and loses digits for small b
  * (NOTES.md 1.4), so solve x^2 (x + b) = b in u = ln x instead:
  *   g(u) = 2u + log1p(e^u / b) = 0.
@@ -142,7 +138,6 @@ int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r, 
     st = dg_error_set(DG_EFAIL, "out of memory for the %d x %d Jacobian", K, K);
     goto done;
   }
-  openblas_set_num_threads(1);
   for (int k = 0; k < K; k++) T[k] = T1;
   if (elastic(r, akappa)) { /* exact solution; Newton would only chase round-off */
     *iterations = 0, *residual = 0;
