@@ -31,6 +31,7 @@ extern const char dg_version[];
 /* ---- scene ------------------------------------------------------------------------------ */
 #define DG_PATH_MAX 1024
 #define DG_MAX_SPECIES 100000
+#define DG_MAX_JACOBIAN_BYTES 4e9  /* dense K x K Jacobians above this are refused */
 
 enum dg_distribution { DG_DIST_POWER, DG_DIST_FLAT, DG_DIST_LIST };
 enum dg_eps_model { DG_EPS_CONSTANT, DG_EPS_VISCOELASTIC };

@@ -68,6 +68,10 @@ int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r, doubl
   for (int i = 0; i < NSTEPPERS; i++)
     if (!strcmp(p->stepper, steppers[i].name)) which = i;
   if (which < 0) return dg_error_set(DG_EINPUT, "evolve.stepper: unknown '%s'", p->stepper);
+  if (steppers[which].implicit && 8.0 * K * K > DG_MAX_JACOBIAN_BYTES)
+    return dg_error_set(DG_EINPUT, "evolve: stepper %s needs a %.3g GB Jacobian for K = %d "
+                        "(limit %.3g GB); use an explicit stepper or fewer species",
+                        p->stepper, 8e-9 * K * K, K, 1e-9 * DG_MAX_JACOBIAN_BYTES);
   struct ctx c = {mx, r, akappa};
   gsl_odeiv2_system sys = {rhs, steppers[which].implicit ? jac : NULL, (size_t)K, &c};
   double *y = calloc(K, sizeof *y), *f = calloc(K, sizeof *f);

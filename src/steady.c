@@ -129,6 +129,10 @@ int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r, 
     if (!(mx->gamma[k] > 0))
       return dg_error_set(DG_EINPUT, "no steady state without gas drag (gas.gamma01 = 0)");
   double T1;
+  if (8.0 * K * K > DG_MAX_JACOBIAN_BYTES)
+    return dg_error_set(DG_EINPUT, "the full system of K = %d species needs a %.3g GB Jacobian "
+                        "(limit %.3g GB); use output.full = 0 or fewer species", K,
+                        8e-9 * K * K, 1e-9 * DG_MAX_JACOBIAN_BYTES);
   if ((st = dg_steady_single(mx, r, akappa, &T1))) return st;
   size_t nn = (size_t)K * K;
   double *J = malloc(nn * sizeof *J), *F = malloc(K * sizeof *F), *Tn = malloc(K * sizeof *Tn);
