@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 
 #include "dsmc.h"
@@ -14,6 +15,14 @@ static double wall(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* CPU seconds of the process (all threads): on a shared machine, a measure of the work
+ * that time slicing does not inflate. */
+static double cpu(void) {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
 }
 
 int main(int argc, char **argv) {
@@ -35,7 +44,8 @@ int main(int argc, char **argv) {
              "# thermostat = exact\n# machine_cores = 2 (shared)\n",
           dg_version);
   fprintf(f, "N1\tN\tK\tthreads\tcollisions\tcandidates\twall_s\tcollisions_per_s\t"
-             "candidates_per_s\tacceptance\tbytes_per_grain\tdeferred_fraction\n");
+             "candidates_per_s\tacceptance\tbytes_per_grain\tdeferred_fraction\tcpu_s\t"
+             "candidates_per_cpu_s\tload_avg\n");
   for (int si = 0; si < nsize; si++) {
     for (int threads = 1; threads <= 2; threads++) {
       if (thr && atoi(thr) != threads) continue;
@@ -61,19 +71,24 @@ int main(int argc, char **argv) {
       /* warm-up to t = 0.05, then time a run of about 2 collisions per grain (at least) */
       dg_dsmc_advance(d, 0.05, NULL);
       struct dg_dsmc_stats s0 = d->st;
-      double t0 = wall(), tsim = d->t;
+      double t0 = wall(), tsim = d->t, c0 = cpu();
       double target = sizes[si] >= 1e8 ? 0.15 : 0.5;
       dg_dsmc_advance(d, tsim + target, NULL);
-      double w = wall() - t0;
+      double w = wall() - t0, cs = cpu() - c0, load = 0;
+      FILE *la = fopen("/proc/loadavg", "r");
+      if (la) {
+        if (fscanf(la, "%lf", &load) != 1) load = 0;
+        fclose(la);
+      }
       double coll = (double)(d->st.collisions - s0.collisions);
       double cand = (double)(d->st.candidates - s0.candidates);
-      fprintf(f, "%g\t%llu\t%d\t%d\t%.0f\t%.0f\t%.3f\t%.4g\t%.4g\t%.4f\t%.2f\t%.2e\n", sizes[si],
-              (unsigned long long)d->N, d->K, d->threads, coll, cand, w, coll / w, cand / w,
-              coll / cand, dg_dsmc_bytes(d) / d->N,
-              (double)(d->st.deferred - s0.deferred) / cand);
+      fprintf(f, "%g\t%llu\t%d\t%d\t%.0f\t%.0f\t%.3f\t%.4g\t%.4g\t%.4f\t%.2f\t%.2e\t%.3f\t%.4g\t%.2f\n",
+              sizes[si], (unsigned long long)d->N, d->K, d->threads, coll, cand, w, coll / w,
+              cand / w, coll / cand, dg_dsmc_bytes(d) / d->N,
+              (double)(d->st.deferred - s0.deferred) / cand, cs, cand / cs, load);
       fflush(f);
-      fprintf(stderr, "N1 %g threads %d: %.3g collisions/s, %.3g candidates/s\n", sizes[si],
-              d->threads, coll / w, cand / w);
+      fprintf(stderr, "N1 %g threads %d: %.3g collisions/s, %.3g candidates/s, %.3g per cpu s\n",
+              sizes[si], d->threads, coll / w, cand / w, cand / cs);
       dg_dsmc_free(d);
       dg_restitution_free(&r);
       dg_mixture_free(&mx);

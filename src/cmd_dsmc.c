@@ -169,7 +169,6 @@ static int print_results(const struct dg_scene *s, const struct dg_mixture *mx,
   dg_tsv_scalar(f, "overshoots", (double)d->st.overshoots);
   dg_tsv_scalar(f, "overshoot_fraction",
                 d->st.candidates ? (double)d->st.overshoots / d->st.candidates : 0);
-  dg_tsv_scalar(f, "deferred", (double)d->st.deferred);
   dg_tsv_scalar(f, "thermostat_steps", (double)d->st.kicks);
   double devmax = 0;
   int kdev = 0;

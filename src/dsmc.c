@@ -11,25 +11,30 @@
  *      candidates) is deferred;
  *   C. one thread replays the deferred candidates in their order.
  * Every grain therefore sees its candidates in the serial order: the result is the serial
- * algorithm's, bit for bit, for any thread count. The species bounds and the candidate rate
- * are frozen within a batch and updated between batches; that is part of the algorithm, not
- * of the threading. Conflicts are rare ((2B)^2/N per batch), so the replay costs little. */
+ * algorithm's, bit for bit, for any thread count and any split of the batch (the split
+ * follows the threads' measured speeds). The species bounds and the candidate rate are
+ * frozen within a batch and updated between batches; that is part of the algorithm, not of
+ * the threading. Conflicts are rare ((2B)^2/N per batch), so the replay costs little. */
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "dsmc.h"
 #include "rng.h"
 
-#define BATCH_MAX 65536u        /* candidates per batch, all threads together: N/16 within */
+#define BATCH_MAX 16384u        /* candidates per batch, all threads together: N/64 within */
 #define BATCH_MIN 512u          /* these bounds (depends on N only, never on the threads) */
+#ifndef PREFETCH
 #define PREFETCH 12             /* candidates ahead whose grains are prefetched */
+#endif
 #define SERIAL_BELOW 262144u    /* fewer grains: one thread (conflicts would dominate) */
 #define RAISE_MARGIN 1.02f      /* a raised bound sits this much above the speed seen */
 #define PI 3.14159265358979323846
 
 static int chunks_build(struct dg_dsmc *d);
+static inline uint64_t chunk_end(const struct dg_dsmc *d, uint64_t ch);
 
 struct dg_dsmc_thread {
   uint32_t *ga, *gb, *code;     /* the batch piece: grains and pair code of each candidate */
@@ -46,6 +51,7 @@ struct dg_dsmc_thread {
   uint64_t *coll_species, *coll_pairs;
   uint64_t n0;                  /* first candidate of the piece */
   int len;                      /* candidates in the piece */
+  double share, run_s;          /* fraction of a batch this thread takes; its last phase B time */
   char pad[64];
 };
 
@@ -66,6 +72,11 @@ static inline int hset_has(const uint32_t *h, uint32_t mask, uint32_t g) {
 }
 
 static struct dg_rng rng_of(const struct dg_dsmc *d) { return d->rng; }
+
+/* The time stamp of time t: the nearest tick (t >= t_base). */
+static inline uint32_t tick_of(const struct dg_dsmc *d, double t) {
+  return (uint32_t)(int64_t)((t - d->t_base) * d->inv_tick + 0.5);
+}
 
 /* The Ornstein-Uhlenbeck factors over dt for species j: v <- f v + s z, z ~ N(0, I),
  * f = exp(-gamma dt), s^2 = (T_g/m)(1 - f^2). 1 - f^2 comes from expm1 so that it keeps its
@@ -117,11 +128,12 @@ static int alias_build(struct dg_dsmc *d) {
     return dg_error_set(DG_EFAIL, "dsmc: out of memory for the pair table");
   }
   double R = 0;
-  uint32_t p = 0;
+  uint32_t p = 0, best = 0;
   for (int i = 0; i < d->K; i++)
     for (int k = i; k < d->K; k++, p++) {
       q[p] = pair_rate(d, i, k);
       R += q[p];
+      if (q[p] > q[best]) best = p;
       d->alias[p].self = d->alias[p].alias = (uint32_t)i << 16 | (uint32_t)k;
     }
   d->R = R;
@@ -141,14 +153,33 @@ static int alias_build(struct dg_dsmc *d) {
       small[ns++] = l;
     }
   }
+  /* Leftovers have q = 1 up to round-off. A pair of weight 0 (the self pair of a species of
+   * one grain) must never be drawn, even then: it keeps q = 0 and an alias of positive
+   * weight (the heaviest pair). */
   while (nl) d->alias[large[--nl]].thresh = UINT32_MAX;
-  while (ns) d->alias[small[--ns]].thresh = UINT32_MAX; /* round-off leftovers: q ~ 1 */
+  while (ns) {
+    uint32_t l = small[--ns];
+    d->alias[l].thresh = q[l] > 0.5 ? UINT32_MAX : (uint32_t)(q[l] * 4294967296.0);
+    d->alias[l].alias = d->alias[best].self;
+  }
   free(small), free(large), free(q);
   d->st.rebuilds++;
   return DG_OK;
 }
 
 int dg_dsmc_rebuild(struct dg_dsmc *d) { return alias_build(d); }
+
+/* The grain store: 2 MB aligned and marked for transparent huge pages, because candidates
+ * touch it at random (with 4 kB pages nearly every touch of a large system is a TLB miss). */
+static void *big_alloc(size_t size) {
+  void *p = NULL;
+  size_t align = (size_t)2 << 20;
+  if (posix_memalign(&p, align, (size + align - 1) / align * align)) return NULL;
+#ifdef MADV_HUGEPAGE
+  madvise(p, (size + align - 1) / align * align, MADV_HUGEPAGE);
+#endif
+  return p;
+}
 
 /* ---- set-up ------------------------------------------------------------------------- */
 static void *xcalloc(size_t n, size_t size, int *fail) {
@@ -158,42 +189,62 @@ static void *xcalloc(size_t n, size_t size, int *fail) {
 }
 
 /* Initial velocities: Maxwellian at T0 from the INIT stream of each grain; then, per species
- * with N_k >= 2, the mean removed and the temperature scaled to T0 exactly. */
+ * with N_k >= 2, the mean removed and the temperature scaled to T0 exactly. Two passes over
+ * the fixed chunks (sums per chunk, then per species in chunk order: deterministic). */
 static void init_velocities(struct dg_dsmc *d, double T0) {
   struct dg_rng rng = rng_of(d);
-#pragma omp parallel for schedule(static) num_threads(d->threads)
-  for (int j = 0; j < d->K; j++) {
-    double sd = sqrt(T0 / d->m[j]), mean[3] = {0, 0, 0}, v2 = 0;
-    uint64_t n = d->cnt[j];
-    for (uint64_t a = d->off[j]; a < d->off[j] + n; a++) {
+  double *cs = calloc(d->nchunk * 4, sizeof *cs), *sp = calloc((size_t)d->K * 5, sizeof *sp);
+  if (!cs || !sp) { /* no memory for the correction: keep the raw Maxwellian */
+    free(cs), free(sp);
+    cs = sp = NULL;
+  }
+#pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
+  for (uint64_t ch = 0; ch < d->nchunk; ch++) {
+    int j = d->ch_sp[ch];
+    double sd = sqrt(T0 / d->m[j]), s[4] = {0, 0, 0, 0};
+    for (uint64_t a = d->ch_lo[ch], hi = chunk_end(d, ch); a < hi; a++) {
       uint32_t w[4];
       double z[4];
       dg_rng_block(&rng, a, 0, DG_RNG_INIT, w);
       dg_normal2(w[0], w[1], &z[0], &z[1]);
       dg_normal2(w[2], w[3], &z[2], &z[3]);
       for (int c = 0; c < 3; c++) {
-        d->g[a].v[c] = (float)(sd * z[c]);
-        mean[c] += d->g[a].v[c];
+        float v = (float)(sd * z[c]);
+        d->g[a].v[c] = v;
+        s[c] += v, s[3] += (double)v * v;
       }
       d->g[a].tick = 0;
     }
-    if (n < 2) continue;
-    for (int c = 0; c < 3; c++) mean[c] /= (double)n;
-    for (uint64_t a = d->off[j]; a < d->off[j] + n; a++)
-      for (int c = 0; c < 3; c++) {
-        double v = d->g[a].v[c] - mean[c];
-        v2 += v * v;
-      }
-    double scale = sqrt(3 * T0 * (double)n / d->m[j] / v2);
-    for (uint64_t a = d->off[j]; a < d->off[j] + n; a++)
-      for (int c = 0; c < 3; c++) d->g[a].v[c] = (float)((d->g[a].v[c] - mean[c]) * scale);
+    if (cs)
+      for (int c = 0; c < 4; c++) cs[4 * ch + c] = s[c];
   }
+  if (!cs) return;
+  for (uint64_t ch = 0; ch < d->nchunk; ch++)
+    for (int c = 0; c < 4; c++) sp[5 * d->ch_sp[ch] + c] += cs[4 * ch + c];
+  for (int j = 0; j < d->K; j++) {
+    double n = (double)d->cnt[j], *x = sp + 5 * j;
+    if (n < 2) {
+      x[0] = x[1] = x[2] = 0, x[4] = 1;
+      continue;
+    }
+    for (int c = 0; c < 3; c++) x[c] /= n;
+    double v2 = x[3] - n * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    x[4] = sqrt(3 * T0 * n / d->m[j] / v2);
+  }
+#pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
+  for (uint64_t ch = 0; ch < d->nchunk; ch++) {
+    const double *x = sp + 5 * d->ch_sp[ch];
+    for (uint64_t a = d->ch_lo[ch], hi = chunk_end(d, ch); a < hi; a++)
+      for (int c = 0; c < 3; c++) d->g[a].v[c] = (float)((d->g[a].v[c] - x[c]) * x[4]);
+  }
+  free(cs), free(sp);
 }
 
 static int threads_alloc(struct dg_dsmc *d) {
-  int fail = 0, C = (d->opt.batch + d->threads - 1) / d->threads;
+  /* a piece is at most 1.5/T of a batch (the load balance below keeps it there) */
+  int fail = 0, C = d->threads == 1 ? d->opt.batch : (3 * d->opt.batch) / (2 * d->threads) + 2;
   uint32_t H = 1;
-  while (H < 8u * (uint32_t)C) H <<= 1;
+  while (H < 4u * (uint32_t)C) H <<= 1; /* 2C keys at most: load factor <= 1/2 */
   d->thr = xcalloc(d->threads, sizeof *d->thr, &fail);
   if (fail) return dg_error_set(DG_EFAIL, "dsmc: out of memory");
   for (int t = 0; t < d->threads; t++) {
@@ -204,8 +255,9 @@ static int threads_alloc(struct dg_dsmc *d) {
     for (int c = 0; c < 6; c++) th->z[c] = xcalloc(C, 4, &fail);
     for (int c = 0; c < 4; c++) th->w[c] = xcalloc(C, 4, &fail);
     th->code = xcalloc(C, 4, &fail), th->defer = xcalloc(C, 4, &fail);
-    th->hash = xcalloc(H, 4, &fail), th->dirty = xcalloc(H, 4, &fail);
+    if (d->threads > 1) th->hash = xcalloc(H, 4, &fail), th->dirty = xcalloc(H, 4, &fail);
     th->hmask = H - 1;
+    th->share = 1.0 / d->threads;
     th->vseen = xcalloc(d->K, sizeof(float), &fail);
     th->coll_species = xcalloc(d->K, 8, &fail);
     if (d->opt.pair_counts) th->coll_pairs = xcalloc((size_t)d->K * d->K, 8, &fail);
@@ -241,7 +293,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   }
   d->K = K, d->N = N, d->T_g = mx->T_g, d->V = p->N1 / n1;
   if (d->opt.batch <= 0) {
-    uint64_t b = N / 16;
+    uint64_t b = N / 64;
     d->opt.batch = (int)(b < BATCH_MIN ? BATCH_MIN : b > BATCH_MAX ? BATCH_MAX : b);
   }
   d->thermostat = p->thermostat, d->h = p->h, d->seed = p->seed;
@@ -260,7 +312,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   if (d->opt.pair_counts) d->coll_pairs = xcalloc((size_t)K * K, 8, &fail);
   d->npairs = (uint32_t)((uint64_t)K * (K + 1) / 2);
   d->alias = xcalloc(d->npairs, sizeof *d->alias, &fail);
-  d->g = fail ? NULL : malloc(N * sizeof *d->g);
+  d->g = fail ? NULL : big_alloc(N * sizeof *d->g);
   if (!d->eps_const) d->sqrt_akappa = xcalloc((size_t)K * K, 4, &fail);
   if (fail || !d->g) {
     dg_dsmc_free(d);
@@ -277,6 +329,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   }
   /* Time stamps: 2^32 ticks cover 1.25 t_end; a longer run re-bases them (dg_dsmc_sync). */
   d->tick = 1.25 * (p->t_end > 0 ? p->t_end : 1) / 4294967296.0;
+  d->inv_tick = 1 / d->tick;
   for (int j = 0; j < K; j++) {
     d->gtick[j] = (float)(d->gamma[j] * d->tick);
     d->tgm[j] = (float)(d->T_g / d->m[j]);
@@ -328,7 +381,7 @@ double dg_dsmc_bytes(const struct dg_dsmc *d) {
   b += d->K * (8.0 * 5 + 4 + 8) + (double)d->npairs * sizeof *d->alias;
   if (d->sqrt_akappa) b += 4.0 * d->K * d->K;
   if (d->coll_pairs) b += 8.0 * d->K * d->K * (1 + d->threads);
-  uint32_t H = d->thr[0].hmask + 1;
+  uint32_t H = d->threads > 1 ? d->thr[0].hmask + 1 : 0;
   b += 64.0 * d->opt.batch + d->threads * (8.0 * H + 12.0 * d->K);
   return b;
 }
@@ -354,6 +407,18 @@ static inline void note_speed(const struct dg_dsmc *d, struct dg_dsmc_thread *th
   }
 }
 
+/* The exact OU transition of grain G (species j) from its time stamp to `now`, with the
+ * noise z[z0 .. z0+2][cx]; v is its velocity, updated in place. */
+static inline void ou_touch(const struct dg_dsmc *d, struct dg_grain *G, int j, uint32_t now,
+                            float *const *z, int z0, int cx, float v[3]) {
+  if (G->tick != now) {
+    float em = expm1_neg(d->gtick[j] * (float)(now - G->tick)), f = 1 + em;
+    float s = sqrtf(d->tgm[j] * (-em * (2 + em)));
+    for (int c = 0; c < 3; c++) v[c] = f * v[c] + s * z[z0 + c][cx];
+    G->tick = now;
+  }
+}
+
 /* Candidate c of the thread's piece (number n, time t): grains a (species i), b (species k). */
 static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int cx, uint64_t n,
                       double t) {
@@ -361,26 +426,34 @@ static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int cx
   int i = (int)(code >> 16), k = (int)(code & 0xffff);
   struct dg_grain *A = d->g + th->ga[cx], *Bg = d->g + th->gb[cx];
   float va[3] = {A->v[0], A->v[1], A->v[2]}, vb[3] = {Bg->v[0], Bg->v[1], Bg->v[2]};
-  if (d->thermostat == DG_THERMO_EXACT) {
-    /* Bring both grains to time t: the exact OU transition over each one's own gap. */
-    uint32_t now = (uint32_t)llround((t - d->t_base) / d->tick);
-    if (A->tick != now) {
-      float em = expm1_neg(d->gtick[i] * (float)(now - A->tick)), f = 1 + em;
-      float s = sqrtf(d->tgm[i] * (-em * (2 + em)));
-      for (int c = 0; c < 3; c++) va[c] = f * va[c] + s * th->z[c][cx];
-    }
-    if (Bg->tick != now) {
-      float em = expm1_neg(d->gtick[k] * (float)(now - Bg->tick)), f = 1 + em;
-      float s = sqrtf(d->tgm[k] * (-em * (2 + em)));
-      for (int c = 0; c < 3; c++) vb[c] = f * vb[c] + s * th->z[3 + c][cx];
-    }
-    A->tick = Bg->tick = now;
-    note_speed(d, th, i, va);
-    note_speed(d, th, k, vb);
-  }
-  float g[3] = {va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]};
   float vs = d->vmax[i] + d->vmax[k];
   float u = dg_u01f(th->wacc[cx]) * vs, e[3];
+  int exact = d->thermostat == DG_THERMO_EXACT;
+  uint32_t now = exact ? tick_of(d, t) : 0;
+  /* Two stages with one uniform u: |g| <= |v_1| + vmax_2, so u (vmax_i + vmax_k) >= |v_1| +
+   * vmax_2 rejects before grain 2 is looked at (it stays at its own time). Grain 1 is the one
+   * of the species with the larger bound, which makes this early rejection most frequent. */
+  int a_first = d->vmax[i] >= d->vmax[k];
+  if (a_first) {
+    if (exact) ou_touch(d, A, i, now, th->z, 0, cx, va);
+    note_speed(d, th, i, va);
+    if (u >= sqrtf(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]) + d->vmax[k]) {
+      for (int c = 0; c < 3; c++) A->v[c] = va[c];
+      return;
+    }
+    if (exact) ou_touch(d, Bg, k, now, th->z, 3, cx, vb);
+    note_speed(d, th, k, vb);
+  } else {
+    if (exact) ou_touch(d, Bg, k, now, th->z, 3, cx, vb);
+    note_speed(d, th, k, vb);
+    if (u >= sqrtf(vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]) + d->vmax[i]) {
+      for (int c = 0; c < 3; c++) Bg->v[c] = vb[c];
+      return;
+    }
+    if (exact) ou_touch(d, A, i, now, th->z, 0, cx, va);
+    note_speed(d, th, i, va);
+  }
+  float g[3] = {va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]};
   if (d->opt.kernel == DG_KERNEL_PAPER) {
     /* e uniform on the sphere, accepted with probability |g.e| / (vmax_i + vmax_k). */
     uint32_t w3[4];
@@ -415,6 +488,8 @@ static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int cx
     if (!d->eps_const) {
       float ge = fabsf(g[0] * e[0] + g[1] * e[1] + g[2] * e[2]);
       eps = d->r->eps(d->r, d->sqrt_akappa[(size_t)i * d->K + k] * powf(ge, 0.1f));
+      /* the 20-term series leaves [0, 1] far beyond its range (s > 1.2, NOTES.md 3) */
+      eps = eps < 0 ? 0 : eps > 1 ? 1 : eps;
     }
     dg_dsmc_collide(va, vb, d->m[i], d->m[k], e, eps);
     note_speed(d, th, i, va);
@@ -469,6 +544,7 @@ static void phase_draw(const struct dg_dsmc *d, struct dg_dsmc_thread *th,
  * thread's piece. */
 static void phase_run(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int tid,
                       const struct batch *bt) {
+  double w0 = omp_get_wtime();
   th->ndefer = 0;
   int dirty = 0;
   for (int c = 0; c < PREFETCH && c < th->len; c++) {
@@ -501,6 +577,7 @@ static void phase_run(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int ti
     uint64_t n = th->n0 + c;
     candidate(d, th, c, n, bt->t0 + (double)(n - bt->n0 + 1) * bt->invR);
   }
+  th->run_s = omp_get_wtime() - w0;
 }
 
 /* ---- passes over all grains --------------------------------------------------------- */
@@ -576,7 +653,7 @@ static void kick_pass(struct dg_dsmc *d, double dt, uint32_t step) {
 void dg_dsmc_sync(struct dg_dsmc *d) {
   if (d->thermostat != DG_THERMO_EXACT) return;
   struct dg_rng rng = rng_of(d);
-  uint32_t now = (uint32_t)llround((d->t - d->t_base) / d->tick), s = (uint32_t)d->nsync;
+  uint32_t now = tick_of(d, d->t), s = (uint32_t)d->nsync;
 #pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
   for (uint64_t ch = 0; ch < d->nchunk; ch++) {
     int j = d->ch_sp[ch];
@@ -602,7 +679,7 @@ void dg_dsmc_sync(struct dg_dsmc *d) {
 /* ---- measurement -------------------------------------------------------------------- */
 void dg_dsmc_measure(struct dg_dsmc *d, double *T, double *a2) {
   int exact = d->thermostat == DG_THERMO_EXACT;
-  uint32_t now = (uint32_t)llround((d->t - d->t_base) / d->tick);
+  uint32_t now = tick_of(d, d->t);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
   for (uint64_t ch = 0; ch < d->nchunk; ch++) {
     int j = d->ch_sp[ch];
@@ -664,13 +741,39 @@ static void plan(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop, s
       (d->t + (double)(B + 1) * bt->invR - d->t_base) / d->tick > 4294967000.0)
     dg_dsmc_sync(d);
   bt->n0 = d->ncand, bt->B = B, bt->t0 = d->t;
-  uint64_t per = (B + bt->nthreads - 1) / bt->nthreads;
+  /* Pieces in proportion to each thread's measured speed: thread t > 0 also checks the
+   * earlier threads' sets, so it is slower. Any split gives the same result (the scheme is
+   * serial-equivalent), so this timing-based choice does not touch reproducibility. */
+  double cum = 0;
+  uint64_t s = 0;
   for (int t = 0; t < bt->nthreads; t++) {
-    uint64_t s = (uint64_t)t * per < B ? (uint64_t)t * per : B;
-    uint64_t e = s + per < B ? s + per : B;
+    cum += d->thr[t].share;
+    uint64_t e = t == bt->nthreads - 1 ? B : (uint64_t)(cum * (double)B);
+    if (e > B) e = B;
+    if (e < s) e = s;
     d->thr[t].n0 = bt->n0 + s;
     d->thr[t].len = (int)(e - s);
+    s = e;
   }
+}
+
+/* New shares from the speeds of the last batch (candidates per second of phase B), smoothed,
+ * each kept within [0.5, 1.5]/T. */
+static void rebalance(struct dg_dsmc *d, int T) {
+  double rate[256], sum = 0;
+  for (int t = 0; t < T; t++) {
+    struct dg_dsmc_thread *th = &d->thr[t];
+    rate[t] = th->run_s > 0 && th->len > 0 ? th->len / th->run_s : 0;
+    if (rate[t] <= 0) return;
+    sum += rate[t];
+  }
+  double tot = 0;
+  for (int t = 0; t < T; t++) {
+    double f = 0.8 * d->thr[t].share + 0.2 * rate[t] / sum;
+    f = f < 0.5 / T ? 0.5 / T : f > 1.5 / T ? 1.5 / T : f;
+    d->thr[t].share = f, tot += f;
+  }
+  for (int t = 0; t < T; t++) d->thr[t].share /= tot;
 }
 
 /* Phase C: replay deferred candidates, add up counts, raise bounds, time; says whether a
@@ -685,26 +788,33 @@ static void finish(struct dg_dsmc *d, struct batch *bt) {
     }
     d->st.deferred += th->ndefer;
   }
-  int raised = 0;
+  /* Bounds: the largest speed seen above each bound, over all threads (as one thread would
+   * have seen it), raises the bound once. */
+  int raised = 0, any = 0;
   for (int t = 0; t < bt->nthreads; t++) {
     struct dg_dsmc_thread *th = &d->thr[t];
     d->st.collisions += th->st.collisions;
     d->st.overshoots += th->st.overshoots;
     d->acc_kick += th->st.collisions;
     memset(&th->st, 0, sizeof th->st);
-    if (th->raised) {
-      for (int j = 0; j < d->K; j++)
-        if (th->vseen[j] > 0) {
-          if (th->vseen[j] > d->vmax[j]) {
-            d->vmax[j] = th->vseen[j] * RAISE_MARGIN;
-            d->st.raises++;
-            raised = 1;
-          }
-          th->vseen[j] = 0;
-        }
-      th->raised = 0;
-    }
+    any |= th->raised;
   }
+  if (any)
+    for (int j = 0; j < d->K; j++) {
+      float seen = 0;
+      for (int t = 0; t < bt->nthreads; t++) {
+        struct dg_dsmc_thread *th = &d->thr[t];
+        if (th->vseen[j] > seen) seen = th->vseen[j];
+        th->vseen[j] = 0;
+      }
+      if (seen > d->vmax[j]) {
+        d->vmax[j] = seen * RAISE_MARGIN;
+        d->st.raises++;
+        raised = 1;
+      }
+    }
+  for (int t = 0; t < bt->nthreads; t++) d->thr[t].raised = 0;
+  if (bt->nthreads > 1) rebalance(d, bt->nthreads);
   d->st.candidates += bt->B;
   d->ncand += bt->B;
   d->t = bt->t0 + (double)bt->B * bt->invR;

@@ -45,8 +45,9 @@ struct dg_dsmc_opts {
   int no_gas;         /* 1: no thermostat (homogeneous cooling) */
   int kernel;         /* DG_KERNEL_SAMPLED (default) or DG_KERNEL_PAPER */
   int pair_counts;    /* 1: count collisions by species pair (K^2 counters a thread) */
-  int batch;          /* candidates per batch, all threads together (0: 4096); part of the
-                         algorithm (bounds are frozen within a batch), not of the threading */
+  int batch;          /* candidates per batch, all threads together (0: N/64 within 512 ..
+                         16384); part of the algorithm (bounds are frozen within a batch),
+                         not of the threading */
 };
 
 /* Counters of a run (cumulative, restored by a restart). */
@@ -96,6 +97,7 @@ struct dg_dsmc {
   /* time */
   double t;              /* simulated time */
   double t_base, tick;   /* grain time stamps: t = t_base + tick * stamp */
+  double inv_tick;       /* 1 / tick */
   uint64_t ncand;        /* candidates drawn so far = index of the next candidate */
   uint64_t nsync;        /* full synchronisations done (exact thermostat) */
   double t_kick;         /* paper/gaussian: time of the last thermostat step */

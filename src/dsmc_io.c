@@ -78,6 +78,8 @@ int dg_dsmc_checkpoint_read(struct dg_dsmc *d, const char *path, double **extra,
     return dg_error_set(DG_EINPUT, "dsmc: checkpoint %s is truncated", path);
   }
   d->t = h.t, d->t_base = h.t_base, d->tick = h.tick, d->t_kick = h.t_kick;
+  d->inv_tick = 1 / d->tick;
+  for (int j = 0; j < d->K; j++) d->gtick[j] = (float)(d->gamma[j] * d->tick);
   d->ncand = h.ncand, d->nsync = h.nsync, d->acc_kick = h.acc_kick, d->st = h.st;
   uint64_t rebuilds = d->st.rebuilds;
   int st = dg_dsmc_rebuild(d);

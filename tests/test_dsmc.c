@@ -245,6 +245,27 @@ static int run_steady(struct steady *out, const char *thermo, const char *h, con
   return 0;
 }
 
+static int run_steady_visco(struct steady *out, const char *N1, double t_end, double transient) {
+  struct sys y;
+  char te[64];
+  snprintf(te, sizeof te, "dsmc.t_end=%g", t_end);
+  if (sys_make(&y, NULL, N1, te, "collisions.model=viscoelastic", "collisions.akappa=0.1",
+               "collisions.viscoelastic=exact", NULL))
+    return 1;
+  struct dg_dsmc *d = y.d;
+  int ns = 40;
+  double x[3][64];
+  for (int i = 0; i < ns; i++) {
+    double T[4096];
+    dg_dsmc_advance(d, transient + (t_end - transient) * (i + 1) / ns, NULL);
+    dg_dsmc_measure(d, T, NULL);
+    for (int j = 0; j < 3; j++) x[j][i] = T[j];
+  }
+  for (int j = 0; j < 3; j++) mean_err(x[j], ns, &out->T[j], &out->err[j]);
+  sys_free(&y);
+  return 0;
+}
+
 static void test_elastic(void) {
   struct steady s;
   /* batches of 2 time units: longer than the relaxation time 1/(2 gamma_1) = 1 */
@@ -298,6 +319,29 @@ static void test_fig1(void) {
   free(m.n), free(Tth);
   sys_free(&y);
 
+  /* viscoelastic grains (exact eps(s), akappa = 0.1): the same comparison for T_1..T_3 */
+  struct steady v;
+  if (run_steady_visco(&v, N1, te, tr)) return;
+  if (sys_make(&y, NULL, n1, "collisions.model=viscoelastic", "collisions.akappa=0.1",
+               "collisions.viscoelastic=exact", NULL))
+    return;
+  m = y.mx;
+  m.K = y.d->K;
+  m.n = malloc(m.K * sizeof *m.n);
+  for (int j = 0; j < m.K; j++) m.n[j] = (double)y.d->cnt[j] / y.d->V;
+  Tth = malloc(m.K * sizeof *Tth);
+  st = dg_steady_full(&m, &y.r, 0.1, &y.s.steady, Tth, &it, &res);
+  ok = !st, worst = 0, kw = 0;
+  for (int j = 0; j < 3; j++) {
+    double dev = v.T[j] / Tth[j] - 1, tol = 0.03 + 3 * v.err[j] / Tth[j];
+    if (fabs(dev) > tol) ok = 0;
+    if (fabs(dev) > fabs(worst)) worst = dev, kw = j + 1;
+  }
+  CHECK(ok, "viscoelastic (exact eps, akappa 0.1): DSMC T_k vs theory, k = 1..3, < 3% + 3 se",
+        "worst %+.4f at k = %d (T_1 %.5f theory %.5f)", worst, kw, v.T[0], Tth[0]);
+  free(m.n), free(Tth);
+  sys_free(&y);
+
   /* exact vs paper at h = 0.1: one steady state */
   uint64_t kicks;
   if (run_steady(&p, "paper", "0.1", "0.7", N1, te, tr, 40, &kicks)) return;
@@ -326,9 +370,12 @@ static uint64_t grains_hash(const struct dg_dsmc *d) {
 
 static void test_repro(void) {
   struct sys a, b, c;
-  /* N above the serial threshold, so two threads really run in parallel */
-  if (sys_make(&a, NULL, "dsmc.N1=3e5", "dsmc.threads=1", "dsmc.t_end=0.2", NULL)) return;
-  if (sys_make(&b, NULL, "dsmc.N1=3e5", "dsmc.threads=2", "dsmc.t_end=0.2", NULL)) return;
+  /* N above the serial threshold, so two threads really run in parallel; T0 below T_g, so
+   * the gas heats the grains and the speed bounds are raised often (by both threads) */
+  if (sys_make(&a, NULL, "dsmc.N1=3e5", "dsmc.threads=1", "dsmc.t_end=0.2", "dsmc.T0=0.2", NULL))
+    return;
+  if (sys_make(&b, NULL, "dsmc.N1=3e5", "dsmc.threads=2", "dsmc.t_end=0.2", "dsmc.T0=0.2", NULL))
+    return;
   dg_dsmc_advance(a.d, 0.1, NULL);
   dg_dsmc_advance(a.d, 0.2, NULL);
   dg_dsmc_advance(b.d, 0.1, NULL);
@@ -339,7 +386,8 @@ static void test_repro(void) {
   sys_free(&b);
   double *x = NULL;
   uint64_t nx = 0;
-  if (sys_make(&c, NULL, "dsmc.N1=3e5", "dsmc.threads=2", "dsmc.t_end=0.2", NULL)) return;
+  if (sys_make(&c, NULL, "dsmc.N1=3e5", "dsmc.threads=2", "dsmc.t_end=0.2", "dsmc.T0=0.2", NULL))
+    return;
   if (!st) st = dg_dsmc_checkpoint_read(c.d, ck, &x, &nx);
   remove(ck);
   dg_dsmc_advance(c.d, 0.2, NULL);
@@ -348,8 +396,9 @@ static void test_repro(void) {
   CHECK(grains_hash(a.d) == grains_hash(c.d) && a.d->st.collisions == c.d->st.collisions &&
             a.d->t == c.d->t,
         "1 thread = 2 threads with a restart in between (bit for bit)",
-        "collisions %llu vs %llu, %llu deferred", (unsigned long long)a.d->st.collisions,
-        (unsigned long long)c.d->st.collisions, (unsigned long long)defer);
+        "collisions %llu vs %llu, %llu deferred, %llu bound raises",
+        (unsigned long long)a.d->st.collisions, (unsigned long long)c.d->st.collisions,
+        (unsigned long long)defer, (unsigned long long)a.d->st.raises);
   free(x);
   sys_free(&a);
   sys_free(&c);

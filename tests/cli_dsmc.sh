@@ -1,0 +1,86 @@
+#!/bin/sh
+# cli_dsmc.sh: the command line of `dustgas dsmc`: the TSV contract, HDF5 output, same seed =
+# same output, a run interrupted by SIGINT and resumed from its checkpoint reproduces the
+# uninterrupted run, and bad input is rejected with status 2 and no output file.
+# DG_BIN is the dustgas binary under test; DG_QUICK=1 (sanitizer builds) runs less.
+bin=${DG_BIN:-bin/dustgas}
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+pass() { echo "PASS $1"; }
+fail() { echo "FAIL $1: $2"; }
+scene=scenes/dsmc-fig1.ini
+N1=${DG_QUICK:+2e4}
+N1=${N1:-1e5}
+run() { OPENBLAS_NUM_THREADS=1 "$bin" dsmc "$scene" dsmc.N1=$N1 dsmc.t_end=2 dsmc.transient=1 \
+          dsmc.samples=21 output.species=1-5 "$@"; }
+
+# contract: scalars, header, one row per selected species
+run -o "$dir/a.h5" > "$dir/a.tsv" 2> "$dir/a.err"; rc=$?
+hdr=$(grep -v '^#' "$dir/a.tsv" | head -1)
+rows=$(grep -v '^#' "$dir/a.tsv" | tail -n +2 | wc -l)
+if [ $rc -eq 0 ] && [ "$hdr" = "$(printf 'k\tN_k\tT_k\tT_k_err\tT_k_over_T_g\ta2\ta2_err\tT_k_theory\tT_k_rel_dev')" ] &&
+   [ "$rows" -eq 5 ]; then pass "dsmc table: header and 5 rows"
+else fail "dsmc table" "rc=$rc header '$hdr' rows $rows $(cat "$dir/a.err")"; fi
+missing=""
+for s in collisions candidates wall_s collisions_per_s bytes_per_particle seed acceptance \
+         bound_raises overshoots; do
+  grep -q "^# $s = " "$dir/a.tsv" || missing="$missing $s"
+done
+[ -z "$missing" ] && pass "dsmc scalars present" || fail "dsmc scalars" "missing$missing"
+bpp=$(sed -n 's/^# bytes_per_particle = //p' "$dir/a.tsv")
+awk -v b="$bpp" 'BEGIN { exit !(b > 0 && b <= 24) }' && pass "dsmc bytes per grain <= 24 ($bpp)" \
+  || fail "dsmc bytes per grain" "$bpp"
+
+if command -v h5dump > /dev/null; then
+  if h5dump -A "$dir/a.h5" 2>/dev/null | grep -q '"seed"' &&
+     h5dump -H "$dir/a.h5" 2>/dev/null | grep -q 'observables' &&
+     h5dump -d /observables/temperature/value "$dir/a.h5" > /dev/null 2>&1; then
+    pass "dsmc HDF5: observables/temperature and seed attribute"
+  else fail "dsmc HDF5" "$(h5dump -H "$dir/a.h5" 2>&1 | head -20)"; fi
+fi
+
+# same seed, same output (wall-clock lines aside)
+strip() { grep -v -e wall_s -e _per_s -e '^# version' "$1"; }
+run > "$dir/b.tsv" 2>/dev/null
+if [ "$(strip "$dir/a.tsv")" = "$(strip "$dir/b.tsv")" ]; then
+  pass "dsmc same seed same output"
+else fail "dsmc same seed" "$(diff "$dir/a.tsv" "$dir/b.tsv" | head -5)"; fi
+run dsmc.seed=2 > "$dir/c.tsv" 2>/dev/null
+[ "$(strip "$dir/a.tsv")" != "$(strip "$dir/c.tsv")" ] && pass "dsmc another seed another output" \
+  || fail "dsmc another seed" "identical output"
+
+# SIGINT, checkpoint, resume: the same table as the uninterrupted run
+if [ -z "$DG_QUICK" ]; then
+  long() { OPENBLAS_NUM_THREADS=1 "$bin" dsmc "$scene" dsmc.N1=3e5 dsmc.t_end=6 dsmc.transient=1 \
+             dsmc.samples=11 output.species=1-5 "$@"; }
+  long > "$dir/u.tsv" 2>/dev/null
+  OPENBLAS_NUM_THREADS=1 "$bin" dsmc "$scene" dsmc.N1=3e5 dsmc.t_end=6 dsmc.transient=1 \
+    dsmc.samples=11 output.species=1-5 --checkpoint "$dir/ck" > /dev/null 2>"$dir/i.err" &
+  pid=$!
+  sleep 1.5
+  kill -INT $pid 2>/dev/null
+  wait $pid; rc=$?
+  if [ $rc -eq 1 ] && [ -s "$dir/ck" ] && grep -q interrupted "$dir/i.err"; then
+    long --checkpoint "$dir/ck" > "$dir/r.tsv" 2>"$dir/r.err"; rc2=$?
+    if [ $rc2 -eq 0 ] && grep -q resumed "$dir/r.err" && [ "$(strip "$dir/u.tsv")" = "$(strip "$dir/r.tsv")" ]; then
+      pass "dsmc SIGINT + --checkpoint resume = uninterrupted run"
+    else fail "dsmc resume" "rc=$rc2 $(cat "$dir/r.err") $(diff "$dir/u.tsv" "$dir/r.tsv" | head -6)"; fi
+  else
+    # the run may have finished before the signal on a fast machine
+    fail "dsmc SIGINT" "rc=$rc $(cat "$dir/i.err")"
+  fi
+fi
+
+# bad input: status 2, message, no output file
+out=$("$bin" dsmc "$scene" dsmc.thermostat=langevin -o "$dir/bad.h5" 2>&1 >/dev/null); rc=$?
+if [ $rc -eq 2 ] && printf '%s' "$out" | grep -q 'dsmc.thermostat' && [ ! -e "$dir/bad.h5" ]; then
+  pass "dsmc rejects an unknown thermostat"
+else fail "dsmc rejects thermostat" "rc=$rc '$out'"; fi
+printf '[mixture]\nkmax = 3\n[collisions]\nmodel = constant\nepsilon = 0.7\n[gas]\nT_g = 1\n' > "$dir/non1.ini"
+out=$("$bin" dsmc "$dir/non1.ini" 2>&1 >/dev/null); rc=$?
+if [ $rc -eq 2 ] && printf '%s' "$out" | grep -q 'dsmc.N1'; then pass "dsmc requires dsmc.N1"
+else fail "dsmc requires N1" "rc=$rc '$out'"; fi
+out=$("$bin" dsmc "$scene" --checkpoint "$dir/a.tsv" 2>&1 >/dev/null); rc=$?
+if [ $rc -eq 2 ] && printf '%s' "$out" | grep -q 'not a dustgas DSMC checkpoint'; then
+  pass "dsmc rejects a file that is not a checkpoint"
+else fail "dsmc rejects bad checkpoint" "rc=$rc '$out'"; fi
+"$bin" dsmc --help | grep -q 'checkpoint' && pass "dsmc --help" || fail "dsmc --help" "no usage"
