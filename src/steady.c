@@ -120,7 +120,8 @@ int dg_steady_single(const struct dg_mixture *mx, const struct dg_restitution *r
 /* Newton's method on y_k = ln T_k (so temperatures stay positive and every b from 1e-12 to
  * 1e12 is the same problem) with residuals r_k = F_k / (2 gamma_k T_g), F_k the right side of
  * Eq. sys, and the analytic Jacobian of cooling.c. A backtracking line search halves the
- * step until |r| decreases. Starts from T_k = B T_g of the single equation. */
+ * step until |r| decreases; below a residual of 1e-6 the last factorisation is reused (a
+ * chord step). Starts from T_k = B T_g of the single equation. */
 int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r, double akappa,
                    const struct dg_steady_params *p, double *T, int *iterations,
                    double *residual) {
@@ -148,31 +149,44 @@ int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r, 
     goto done;
   }
   double rn = 0;
-  int it;
+  int it, factored = 0; /* factored: J holds the LU factors of the previous iteration */
   dg_sys_rhs(mx, r, akappa, T, F, J);
   for (int k = 0; k < K; k++) rn = fmax(rn, fabs(F[k]) / (2 * mx->gamma[k] * mx->T_g));
   for (it = 0; it < p->max_iter && rn > p->tol; it++) {
-    /* J_r[k][j] = J[k][j] T_j / (2 gamma_k T_g); solve J_r dy = -r */
+    /* Close to the root (residual below CHORD) the previous factorisation is reused: the
+     * step's error is then the residual times the Jacobian's relative change, ~1e-6, so one
+     * such chord step does what a new factorisation would, at the cost of a solve. */
+    const double CHORD = 1e-6;
+    int chord = factored && rn < CHORD;
     for (int k = 0; k < K; k++) {
       double sk = 1 / (2 * mx->gamma[k] * mx->T_g);
-      for (int j = 0; j < K; j++) J[(size_t)k * K + j] *= T[j] * sk;
+      /* J_r[k][j] = J[k][j] T_j / (2 gamma_k T_g); solve J_r dy = -r */
+      if (!chord)
+        for (int j = 0; j < K; j++) J[(size_t)k * K + j] *= T[j] * sk;
       gsl_vector_set(rhs, k, -F[k] * sk);
     }
     gsl_matrix_view A = gsl_matrix_view_array(J, K, K);
     int sign;
     gsl_set_error_handler_off();
-    if (gsl_linalg_LU_decomp(&A.matrix, perm, &sign) ||
+    if ((!chord && gsl_linalg_LU_decomp(&A.matrix, perm, &sign)) ||
         gsl_linalg_LU_solve(&A.matrix, perm, rhs, dy)) {
       st = dg_error_set(DG_EFAIL, "Newton: singular Jacobian at iteration %d", it);
       goto done;
     }
+    factored = 1;
     double lambda = 1, rnew = INFINITY;
     for (; lambda > 1e-12; lambda *= 0.5) {
       for (int k = 0; k < K; k++) Tn[k] = T[k] * exp(lambda * gsl_vector_get(dy, k));
       dg_sys_rhs(mx, r, akappa, Tn, F, NULL);
       rnew = 0;
       for (int k = 0; k < K; k++) rnew = fmax(rnew, fabs(F[k]) / (2 * mx->gamma[k] * mx->T_g));
-      if (rnew < rn || rnew <= p->tol) break;
+      if (rnew < rn || rnew <= p->tol || chord) break;
+    }
+    if (chord && !(rnew < 0.1 * rn) && rnew > p->tol) {
+      /* the old factors did not help enough: a full Newton step from the same point */
+      dg_sys_rhs(mx, r, akappa, T, F, J);
+      factored = 0;
+      continue;
     }
     if (!(rnew < rn) && rnew > p->tol) {
       st = dg_error_set(DG_EFAIL, "Newton: line search failed at iteration %d (residual %g)",
@@ -181,7 +195,10 @@ int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r, 
     }
     memcpy(T, Tn, K * sizeof *T);
     rn = rnew;
-    if (rn > p->tol) dg_sys_rhs(mx, r, akappa, T, F, J);
+    if (rn > p->tol && !(rn < CHORD)) {
+      dg_sys_rhs(mx, r, akappa, T, F, J);
+      factored = 0;
+    }
   }
   *iterations = it;
   *residual = rn;
