@@ -263,5 +263,10 @@ int dg_h5_attr_string(struct dg_h5 *h, const char *name, const char *v);
 int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *time, int ncol,
                      const int *species, const double *value);
 int dg_h5_close(struct dg_h5 *h, int commit);
+/* A file with only the program and version attributes (dg_h5_open adds command and scene),
+ * and 1-D datasets at `path` ("columns/T_g_K"; groups are created as needed). */
+int dg_h5_create(struct dg_h5 **h, const char *path);
+int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v);
+int dg_h5_column_string(struct dg_h5 *h, const char *path, long n, char *const *v);
 
 #endif

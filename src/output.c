@@ -71,6 +71,16 @@ static int attr_string(hid_t loc, const char *name, const char *v) {
 
 int dg_h5_open(struct dg_h5 **hp, const char *path, const char *command,
                const struct dg_scene *s) {
+  int st = dg_h5_create(hp, path);
+  if (!st) st = attr_string((*hp)->file, "command", command);
+  if (!st) st = attr_string((*hp)->file, "scene", s->resolved);
+  if (!st) st = attr_string((*hp)->file, "scene_path", s->path);
+  if (st && *hp) dg_h5_close(*hp, 0), *hp = NULL;
+  return st;
+}
+
+int dg_h5_create(struct dg_h5 **hp, const char *path) {
+  *hp = NULL;
   struct dg_h5 *h = calloc(1, sizeof *h);
   if (!h) return dg_error_set(DG_EFAIL, "out of memory");
   if (strlen(path) >= sizeof h->path) {
@@ -88,9 +98,6 @@ int dg_h5_open(struct dg_h5 **hp, const char *path, const char *command,
   *hp = h;
   int st = attr_string(h->file, "program", "dustgas");
   if (!st) st = attr_string(h->file, "version", dg_version);
-  if (!st) st = attr_string(h->file, "command", command);
-  if (!st) st = attr_string(h->file, "scene", s->resolved);
-  if (!st) st = attr_string(h->file, "scene_path", s->path);
   if (st) dg_h5_close(h, 0), *hp = NULL;
   return st;
 }
@@ -133,6 +140,48 @@ int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *ti
   if (e >= 0 && species) e = write_dataset(g, "species", H5T_NATIVE_INT, 1, ds, species);
   H5Gclose(g);
   return e < 0 ? dg_error_set(DG_EFAIL, "HDF5: cannot write %s", group) : DG_OK;
+}
+
+/* Create the groups of `path` ("a/b/name") and return the group that holds `name`. */
+static hid_t parent_group(hid_t file, const char *path, const char **name) {
+  const char *slash = strrchr(path, '/');
+  *name = slash ? slash + 1 : path;
+  if (!slash) return H5Gopen2(file, "/", H5P_DEFAULT);
+  char group[512];
+  snprintf(group, sizeof group, "%.*s", (int)(slash - path), path);
+  if (H5Lexists(file, group, H5P_DEFAULT) > 0) return H5Gopen2(file, group, H5P_DEFAULT);
+  hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  hid_t g = H5Gcreate2(file, group, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  H5Pclose(lcpl);
+  return g;
+}
+
+int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v) {
+  const char *name;
+  hid_t g = parent_group(h->file, path, &name);
+  hsize_t dim[1] = {(hsize_t)n};
+  herr_t e = g < 0 ? -1 : write_dataset(g, name, H5T_NATIVE_DOUBLE, 1, dim, v);
+  if (g >= 0) H5Gclose(g);
+  return e < 0 ? dg_error_set(DG_EFAIL, "HDF5: cannot write %s", path) : DG_OK;
+}
+
+int dg_h5_column_string(struct dg_h5 *h, const char *path, long n, char *const *v) {
+  size_t w = 1, rows = n > 0 ? (size_t)n : 1;
+  for (long i = 0; i < n; i++)
+    if (strlen(v[i]) + 1 > w) w = strlen(v[i]) + 1;
+  char *buf = calloc(rows, w);
+  if (!buf) return dg_error_set(DG_EFAIL, "out of memory");
+  for (long i = 0; i < n; i++) memcpy(buf + i * w, v[i], strlen(v[i]));
+  const char *name;
+  hid_t g = parent_group(h->file, path, &name), type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, w);
+  hsize_t dim[1] = {(hsize_t)n};
+  herr_t e = g < 0 ? -1 : write_dataset(g, name, type, 1, dim, buf);
+  if (g >= 0) H5Gclose(g);
+  H5Tclose(type);
+  free(buf);
+  return e < 0 ? dg_error_set(DG_EFAIL, "HDF5: cannot write %s", path) : DG_OK;
 }
 
 int dg_h5_close(struct dg_h5 *h, int commit) {

@@ -10,7 +10,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <hdf5.h>
 
 #include "astro.h"
 
@@ -677,46 +676,6 @@ static int ps_read(struct point_scalars *p, const char *path, const char *row) {
   return 0;
 }
 
-static int h5_string_column(hid_t g, const char *name, long n, char *const *v) {
-  size_t w = 1, rows = n > 0 ? (size_t)n : 1;
-  for (long i = 0; i < n; i++) if (strlen(v[i]) + 1 > w) w = strlen(v[i]) + 1;
-  char *buf = calloc(rows, w);
-  if (!buf) return -1;
-  for (long i = 0; i < n; i++) memcpy(buf + i * w, v[i], strlen(v[i]));
-  hsize_t dim = (hsize_t)n;
-  hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, w);
-  hid_t sp = H5Screate_simple(1, &dim, NULL);
-  hid_t d = H5Dcreate2(g, name, type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t e = d < 0 ? -1 : H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
-  if (d >= 0) H5Dclose(d);
-  H5Sclose(sp);
-  H5Tclose(type);
-  free(buf);
-  return e < 0 ? -1 : 0;
-}
-
-static int h5_double_column(hid_t g, const char *name, long n, const double *v) {
-  hsize_t dim = (hsize_t)n;
-  hid_t sp = H5Screate_simple(1, &dim, NULL);
-  hid_t d = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t e = d < 0 ? -1 : H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
-  if (d >= 0) H5Dclose(d);
-  H5Sclose(sp);
-  return e < 0 ? -1 : 0;
-}
-
-static int h5_attr(hid_t loc, const char *name, const char *v) {
-  hid_t type = H5Tcopy(H5T_C_S1), sp = H5Screate(H5S_SCALAR);
-  H5Tset_size(type, strlen(v) + 1);
-  hid_t a = H5Acreate2(loc, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t e = a < 0 ? -1 : H5Awrite(a, type, v);
-  if (a >= 0) H5Aclose(a);
-  H5Sclose(sp);
-  H5Tclose(type);
-  return e < 0 ? -1 : 0;
-}
-
 /* A column of text values: numbers (nan and inf allowed) become doubles. */
 static int all_numeric(long n, char *const *v, double *out) {
   for (long i = 0; i < n; i++) {
@@ -732,35 +691,26 @@ static int all_numeric(long n, char *const *v, double *out) {
  * to path.tmp.PID and renamed. */
 static int write_h5(const char *path, const struct dg_jobs *j, int ncol, char **names,
                     char **cells /* [p * ncol + c] */) {
-  char tmp[DG_PATH_MAX + 32];
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-  hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) return dg_error_set(DG_EFAIL, "%s: cannot create HDF5 file", tmp);
-  int e = 0;
-  e |= h5_attr(f, "program", "dustgas");
-  e |= h5_attr(f, "version", dg_version);
-  e |= h5_attr(f, "name", j->name);
-  e |= h5_attr(f, "engine", j->engine);
-  e |= h5_attr(f, "manifest_hash", j->hash);
-  hid_t g = H5Gcreate2(f, "columns", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  struct dg_h5 *h;
+  int st = dg_h5_create(&h, path);
+  if (st) return st;
+  if (!st) st = dg_h5_attr_string(h, "name", j->name);
+  if (!st) st = dg_h5_attr_string(h, "engine", j->engine);
+  if (!st) st = dg_h5_attr_string(h, "manifest_hash", j->hash);
   double *d = malloc((size_t)(j->n ? j->n : 1) * sizeof *d);
   char **col = malloc((size_t)(j->n ? j->n : 1) * sizeof *col);
-  if (g < 0 || !d || !col) e = -1;
-  for (int c = 0; c < ncol && !e; c++) {
+  if (!st && (!d || !col)) st = dg_error_set(DG_EFAIL, "out of memory");
+  for (int c = 0; c < ncol && !st; c++) {
+    char name[512];
+    snprintf(name, sizeof name, "columns/%s", names[c]);
     for (long p = 0; p < j->n; p++) col[p] = cells[p * ncol + c];
-    e |= all_numeric(j->n, col, d) ? h5_double_column(g, names[c], j->n, d)
-                                  : h5_string_column(g, names[c], j->n, col);
+    st = all_numeric(j->n, col, d) ? dg_h5_column_double(h, name, j->n, d)
+                                   : dg_h5_column_string(h, name, j->n, col);
   }
   free(d);
   free(col);
-  if (g >= 0) H5Gclose(g);
-  if (H5Fclose(f) < 0) e = -1;
-  if (e || rename(tmp, path)) {
-    remove(tmp);
-    return dg_error_set(DG_EFAIL, "%s: cannot write the HDF5 table", path);
-  }
-  return DG_OK;
+  int st2 = dg_h5_close(h, st == DG_OK);
+  return st ? st : st2;
 }
 
 int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
