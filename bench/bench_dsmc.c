@@ -2,7 +2,7 @@
  * grain) for the paper's k^-3 mixture (scenes/dsmc-fig1.ini) at N1 = 1e5 .. 1e8 on 1 and 2
  * threads, exact thermostat. Each case first runs to t = warm (the bounds settle), then the
  * timed part runs a fixed number of collision times. Writes bench/dsmc.tsv (or argv[1]).
- *   bench_dsmc [OUT.tsv] [N1 ...]      env DG_BENCH_BATCH: candidates per thread per batch */
+ *   bench_dsmc [OUT.tsv] [N1 ...]      env DG_BENCH_THREADS: only that thread count */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,7 +33,6 @@ int main(int argc, char **argv) {
     nsize = 0;
     for (int i = 2; i < argc && nsize < 8; i++) sizes[nsize++] = atof(argv[i]);
   }
-  const char *bs = getenv("DG_BENCH_BATCH");
   const char *thr = getenv("DG_BENCH_THREADS");
   FILE *f = fopen(out, "w");
   if (!f) {
@@ -44,7 +43,7 @@ int main(int argc, char **argv) {
              "# thermostat = exact\n# machine_cores = 2 (shared)\n",
           dg_version);
   fprintf(f, "N1\tN\tK\tthreads\tcollisions\tcandidates\twall_s\tcollisions_per_s\t"
-             "candidates_per_s\tacceptance\tbytes_per_grain\tdeferred_fraction\tcpu_s\t"
+             "candidates_per_s\tacceptance\tbytes_per_grain\tpartitions\tovershoot_fraction\tcpu_s\t"
              "candidates_per_cpu_s\tload_avg\n");
   for (int si = 0; si < nsize; si++) {
     for (int threads = 1; threads <= 2; threads++) {
@@ -62,7 +61,6 @@ int main(int argc, char **argv) {
       struct dg_restitution r;
       struct dg_dsmc *d;
       struct dg_dsmc_opts o = {0};
-      if (bs) o.batch = atoi(bs);
       if (dg_mixture_create(&mx, &s) || dg_restitution_create(&r, &s) ||
           dg_dsmc_create(&d, &mx, &r, s.collisions.model, s.collisions.akappa, &s.dsmc, &o)) {
         fprintf(stderr, "%s\n", dg_error_message());
@@ -82,10 +80,10 @@ int main(int argc, char **argv) {
       }
       double coll = (double)(d->st.collisions - s0.collisions);
       double cand = (double)(d->st.candidates - s0.candidates);
-      fprintf(f, "%g\t%llu\t%d\t%d\t%.0f\t%.0f\t%.3f\t%.4g\t%.4g\t%.4f\t%.2f\t%.2e\t%.3f\t%.4g\t%.2f\n",
+      fprintf(f, "%g\t%llu\t%d\t%d\t%.0f\t%.0f\t%.3f\t%.4g\t%.4g\t%.4f\t%.2f\t%d\t%.2e\t%.3f\t%.4g\t%.2f\n",
               sizes[si], (unsigned long long)d->N, d->K, d->threads, coll, cand, w, coll / w,
               cand / w, coll / cand, dg_dsmc_bytes(d) / d->N,
-              (double)(d->st.deferred - s0.deferred) / cand, cs, cand / cs, load);
+              d->P, (double)(d->st.overshoots - s0.overshoots) / cand, cs, cand / cs, load);
       fflush(f);
       fprintf(stderr, "N1 %g threads %d: %.3g collisions/s, %.3g candidates/s, %.3g per cpu s\n",
               sizes[si], d->threads, coll / w, cand / w, cand / cs);

@@ -1,20 +1,32 @@
-/* dsmc.c: the DSMC engine (dsmc.h): set-up, the pair table, the collision step, the
- * thermostats and the batched parallel loop. Checkpoints are in dsmc_io.c.
+/* dsmc.c: the DSMC engine (dsmc.h): set-up, the speed classes and pair tables, the
+ * collision step, the thermostats, the epochs of independent sub-systems and their exchange.
+ * Checkpoints are in dsmc_io.c.
  *
- * The parallel scheme. Candidates are numbered n = 0, 1, 2, ... and candidate n uses only the
- * random numbers of counter n (rng.h), so the sequence of candidates is fixed by the seed. A
- * batch of B consecutive candidates is split into T contiguous pieces, one per thread:
- *   A. each thread draws its candidates' pairs and grains, prefetches the grains and enters
- *      their indices in its own hash set;
- *   B. each thread runs its candidates in order, except that a candidate of thread t that
- *      touches a grain also touched by a thread s < t (or by one of t's own deferred
- *      candidates) is deferred;
- *   C. one thread replays the deferred candidates in their order.
- * Every grain therefore sees its candidates in the serial order: the result is the serial
- * algorithm's, bit for bit, for any thread count and any split of the batch (the split
- * follows the threads' measured speeds). The species bounds and the candidate rate are
- * frozen within a batch and updated between batches; that is part of the algorithm, not of
- * the threading. Conflicts are rare ((2B)^2/N per batch), so the replay costs little. */
+ * Why this samples the process of dsmc.h exactly (up to the counted overshoots). In a
+ * sub-system of volume V_p = V/P the pair (a, b), a of species i in class c_a and b of
+ * species k in class c_b, must collide at rate pi sigma_ik^2 |g| / V_p. Candidates come at
+ * the constant rate R = sum_{i, l} S_i dU_il cap_il (between table rebuilds), where
+ * dU_il = U_il - U_i,l-1 and cap_il >= the number of grains of species i in classes >= l
+ * (the level-l suffix of the species' range), S_i = sum_k c pi sigma_ik^2 capP_k / V_p. A
+ * candidate draws (i, l) from an alias table of these weights, a slot uniform among cap_il
+ * (empty if it falls before the suffix: a null candidate), a partner species k with weight
+ * sigma_ik^2 capP_k and a slot uniform among capP_k (empty beyond the species' grains in
+ * this sub-system, or on the carrier itself). The ordered pair (a, b) is thus proposed at
+ * rate c pi sigma_ik^2 dU_il / V_p for every level l <= c_a, in all c pi sigma_ik^2 U_a / V_p,
+ * and the unordered pair at c pi sigma_ik^2 (U_a + U_b) / V_p; accepting with probability
+ * |g| / (U_a + U_b) (c = 1) or |g.e| / (U_a + U_b) with e uniform (c = 2) leaves the rate
+ * pi sigma_ik^2 |g| / V_p. Classes are kept by moving a grain across class boundaries with
+ * swaps (a grain's identity does not matter, only its velocity and time stamp), so a
+ * grain's class is implied by its position, and the tables change only when a level outgrows
+ * its slots or a top bound is raised (the tables and R are then rebuilt, which thinning
+ * allows at any time). The bounds must hold for the velocity at the candidate's time: with
+ * the exact thermostat a grain drifts between touches, and the margin mu covers that drift
+ * except in rare cases, which show as ratios above 1 (counted as overshoots).
+ *
+ * Reproducibility. Candidate n of sub-system p uses only the random numbers of counter
+ * (p, n) (rng.h); the exchanges and sorting passes use counters of their own. Sub-systems
+ * never touch each other's grains within an epoch, so the result is the same for any thread
+ * count and any order in which threads take the sub-systems. */
 #include <math.h>
 #include <omp.h>
 #include <stdlib.h>
@@ -24,53 +36,38 @@
 #include "dsmc.h"
 #include "rng.h"
 
-#define BATCH_MAX 16384u        /* candidates per batch, all threads together: N/64 within */
-#define BATCH_MIN 512u          /* these bounds (depends on N only, never on the threads) */
+#define L DG_DSMC_LEVELS
+#define CH 256                  /* candidates drawn at a time */
 #ifndef PREFETCH
-#define PREFETCH 12             /* candidates ahead whose grains are prefetched */
+#define PREFETCH 16             /* candidates ahead whose grains are prefetched */
 #endif
-#define SERIAL_BELOW 262144u    /* fewer grains: one thread (conflicts would dominate) */
-#define RAISE_MARGIN 1.02f      /* a raised bound sits this much above the speed seen */
+#define PART_GRAINS 131072u     /* a sub-system holds at least this many grains ... */
+#define PART_MAX 64             /* ... and there are at most this many */
+#define RAISE_MARGIN 1.02f      /* a raised top bound sits this much above the speed seen */
+#define SLICES 8                /* slices of an epoch (the times a run can be stopped) */
+#define MARGIN 2.0              /* the thermostat margin in units of the drift over 1/nu */
 #define PI 3.14159265358979323846
+
+/* Class bounds below the top one, in units of the species' thermal speed sqrt(T/m): the
+ * seven that minimise the mean excess of the bound over the speed of a Maxwellian (the
+ * mean of U - |v| is 0.22 sqrt(T/m) against 1.60 for <|v|>), found numerically. */
+static const float QB[L - 1] = {0.91f, 1.271f, 1.595f, 1.927f, 2.301f, 2.778f, 3.541f};
 
 static int chunks_build(struct dg_dsmc *d);
 static inline uint64_t chunk_end(const struct dg_dsmc *d, uint64_t ch);
+static void epoch_start(struct dg_dsmc *d, int swap);
 
 struct dg_dsmc_thread {
-  uint32_t *ga, *gb, *code;     /* the batch piece: grains and pair code of each candidate */
-  uint32_t *wacc, *wphi;        /* its acceptance and azimuth words */
-  float *z[6];                  /* its OU noise: three normals for each grain */
-  uint32_t *w[4];               /* scratch words */
-  uint32_t *defer;              /* positions deferred in phase B */
-  int ndefer;
-  uint32_t *hash, *dirty;       /* open-addressing sets of grain index + 1 */
-  uint32_t hmask;
-  float *vseen;                 /* largest speed seen above the bound, per species */
-  int raised;
-  struct dg_dsmc_stats st;      /* this batch's counts */
+  uint32_t *w[16];              /* four blocks of words of each candidate of a draw */
+  float *z[6];                  /* their OU normals */
+  uint32_t *cx, *cy, *code, *ck;/* the candidates: carrier slot, partner slot, (i, l), k */
   uint64_t *coll_species, *coll_pairs;
-  uint64_t n0;                  /* first candidate of the piece */
-  int len;                      /* candidates in the piece */
-  double share, run_s;          /* fraction of a batch this thread takes; its last phase B time */
+  double *q;                    /* scratch weights for table builds (K L) */
+  uint32_t *sm, *lg;            /* scratch for the alias build */
   char pad[64];
 };
 
 /* ---- small helpers ------------------------------------------------------------------- */
-static inline uint32_t hslot(uint32_t key, uint32_t mask) { return (key * 0x9E3779B1u) & mask; }
-static inline void hset_put(uint32_t *h, uint32_t mask, uint32_t g) {
-  uint32_t key = g + 1, s = hslot(key, mask);
-  while (h[s] && h[s] != key) s = (s + 1) & mask;
-  h[s] = key;
-}
-static inline int hset_has(const uint32_t *h, uint32_t mask, uint32_t g) {
-  uint32_t key = g + 1, s = hslot(key, mask);
-  while (h[s]) {
-    if (h[s] == key) return 1;
-    s = (s + 1) & mask;
-  }
-  return 0;
-}
-
 static struct dg_rng rng_of(const struct dg_dsmc *d) { return d->rng; }
 
 /* The time stamp of time t: the nearest tick (t >= t_base). */
@@ -86,12 +83,18 @@ static inline void ou_factors(const struct dg_dsmc *d, int j, double dt, float *
   *f = (float)(1 + em);
   *s2 = (float)(d->T_g / d->m[j] * (-em * (2 + em)));
 }
-/* expm1(-y), y >= 0, in float: below 1/2 the Taylor series in nested form (error y^9/9!,
- * 1e-8 relative), above it expf (no cancellation there). */
+/* expm1(-y), y >= 0, in float: below 1/2 the Taylor series to y^8 (error y^9/9!, 1e-8
+ * relative), summed in Estrin's order (short dependency chains); above it expf (no
+ * cancellation there). */
 static inline float expm1_neg(float y) {
   if (y >= 0.5f) return expf(-y) - 1;
-  return -y * (1 - y * (1.f / 2) * (1 - y * (1.f / 3) * (1 - y * (1.f / 4) * (1 - y * (1.f / 5) *
-         (1 - y * (1.f / 6) * (1 - y * (1.f / 7) * (1 - y * (1.f / 8))))))));
+  float x = -y, x2 = x * x, x4 = x2 * x2;
+  float a = 1 + x * (1.f / 2), b = 1.f / 6 + x * (1.f / 24);
+  float c = 1.f / 120 + x * (1.f / 720), e = 1.f / 5040 + x * (1.f / 40320);
+  return x * ((a + x2 * b) + x4 * (c + x2 * e));
+}
+static inline float speed(const float v[3]) {
+  return sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
 /* ---- the collision rule -------------------------------------------------------------- */
@@ -108,66 +111,163 @@ void dg_dsmc_collide(float va[3], float vb[3], double ma, double mb, const float
   }
 }
 
-/* ---- the pair table ------------------------------------------------------------------ */
-/* Candidate rate of the species pair (i, k): Npairs pi sigma_ik^2 (vmax_i + vmax_k) / V, twice
- * that for the paper's kernel (e uniform: the acceptance |g.e| averages |g|/2). */
-static double pair_rate(const struct dg_dsmc *d, int i, int k) {
-  double np = i == k ? 0.5 * (double)d->cnt[i] * ((double)d->cnt[i] - 1)
-                     : (double)d->cnt[i] * (double)d->cnt[k];
-  double s = 0.5 * (d->sigma[i] + d->sigma[k]);
-  double w = np * PI * s * s * ((double)d->vmax[i] + d->vmax[k]) / d->V;
-  return d->opt.kernel == DG_KERNEL_PAPER ? 2 * w : w;
-}
-
-/* Vose's alias method over the K (K+1)/2 pairs i <= k. */
-static int alias_build(struct dg_dsmc *d) {
-  uint32_t P = d->npairs, *small = malloc(P * sizeof *small), *large = malloc(P * sizeof *large);
-  double *q = malloc(P * sizeof *q);
-  if (!small || !large || !q) {
-    free(small), free(large), free(q);
-    return dg_error_set(DG_EFAIL, "dsmc: out of memory for the pair table");
-  }
+/* ---- alias tables --------------------------------------------------------------------- */
+/* Vose's method over the n weights q (destroyed), entry p carrying code[p] (NULL: p itself);
+ * sm and lg are scratch of n words. Returns the sum of the weights. An entry of weight 0 is
+ * never drawn: it keeps threshold 0 and the alias of the heaviest entry. */
+static double alias_build(struct dg_alias_entry *t, double *q, const uint32_t *code, uint32_t n,
+                          uint32_t *sm, uint32_t *lg) {
   double R = 0;
-  uint32_t p = 0, best = 0;
-  for (int i = 0; i < d->K; i++)
-    for (int k = i; k < d->K; k++, p++) {
-      q[p] = pair_rate(d, i, k);
-      R += q[p];
-      if (q[p] > q[best]) best = p;
-      d->alias[p].self = d->alias[p].alias = (uint32_t)i << 16 | (uint32_t)k;
-    }
-  d->R = R;
+  uint32_t best = 0;
+  for (uint32_t p = 0; p < n; p++) {
+    R += q[p];
+    if (q[p] > q[best]) best = p;
+    t[p].self = t[p].alias = code ? code[p] : p;
+  }
+  if (R <= 0) {
+    for (uint32_t p = 0; p < n; p++) t[p].thresh = 0;
+    return 0;
+  }
   uint32_t ns = 0, nl = 0;
-  for (p = 0; p < P; p++) {
-    q[p] *= P / R;
-    if (q[p] < 1) small[ns++] = p;
-    else large[nl++] = p;
+  for (uint32_t p = 0; p < n; p++) {
+    q[p] *= n / R;
+    if (q[p] < 1) sm[ns++] = p;
+    else lg[nl++] = p;
   }
   while (ns && nl) {
-    uint32_t s = small[--ns], l = large[nl - 1];
-    d->alias[s].thresh = (uint32_t)(q[s] * 4294967296.0);
-    d->alias[s].alias = d->alias[l].self;
+    uint32_t s = sm[--ns], l = lg[nl - 1];
+    t[s].thresh = (uint32_t)(q[s] * 4294967296.0);
+    t[s].alias = t[l].self;
     q[l] -= 1 - q[s];
     if (q[l] < 1) {
       nl--;
-      small[ns++] = l;
+      sm[ns++] = l;
     }
   }
-  /* Leftovers have q = 1 up to round-off. A pair of weight 0 (the self pair of a species of
-   * one grain) must never be drawn, even then: it keeps q = 0 and an alias of positive
-   * weight (the heaviest pair). */
-  while (nl) d->alias[large[--nl]].thresh = UINT32_MAX;
+  /* leftovers have q = 1 up to round-off, except entries of weight 0 */
+  while (nl) t[lg[--nl]].thresh = UINT32_MAX;
   while (ns) {
-    uint32_t l = small[--ns];
-    d->alias[l].thresh = q[l] > 0.5 ? UINT32_MAX : (uint32_t)(q[l] * 4294967296.0);
-    d->alias[l].alias = d->alias[best].self;
+    uint32_t l = sm[--ns];
+    t[l].thresh = q[l] > 0.5 ? UINT32_MAX : (uint32_t)(q[l] * 4294967296.0);
+    t[l].alias = t[best].self;
   }
-  free(small), free(large), free(q);
-  d->st.rebuilds++;
-  return DG_OK;
+  return R;
+}
+static inline uint32_t alias_draw(const struct dg_alias_entry *t, uint32_t n, uint32_t w0,
+                                  uint32_t w1) {
+  const struct dg_alias_entry *e = &t[dg_uint_below(w0, n)];
+  return w1 < e->thresh ? e->self : e->alias;
 }
 
-int dg_dsmc_rebuild(struct dg_dsmc *d) { return alias_build(d); }
+/* ---- classes ------------------------------------------------------------------------- */
+static inline size_t pk_index(const struct dg_dsmc *d, int p, int j) {
+  return (size_t)p * d->K + j;
+}
+/* The class for speed s (the margin added), or -1 above the top bound: the number of bounds
+ * below s (they increase), counted without branches. */
+static inline int class_for(const float *U, float s) {
+  int c = 0;
+  for (int l = 0; l < L; l++) c += U[l] < s;
+  return c < L ? c : -1;
+}
+/* The class of position x in the range with class starts b (they do not decrease). */
+static inline int class_at(const uint32_t *b, uint32_t x) {
+  int c = 0;
+  for (int l = 1; l < L; l++) c += b[l] <= x;
+  return c;
+}
+static inline void grain_swap(struct dg_grain *g, uint32_t x, uint32_t y) {
+  struct dg_grain t = g[x];
+  g[x] = g[y], g[y] = t;
+}
+
+/* The table of sub-system p from its bounds and slots: weights S_i dU_il cap_il. */
+static void part_table(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th) {
+  int K = d->K;
+  uint32_t n = (uint32_t)K * L;
+  for (int i = 0; i < K; i++) {
+    const float *U = d->pU + pk_index(d, p, i) * L;
+    const uint32_t *cap = d->pcap + pk_index(d, p, i) * L;
+    for (int l = 0; l < L; l++)
+      th->q[i * L + l] = d->S[i] * ((double)U[l] - (l ? U[l - 1] : 0.0f)) * cap[l];
+  }
+  /* codes i L + l are the entry numbers themselves */
+  d->part[p].R = alias_build(d->ptop + (size_t)p * n, th->q, NULL, n, th->sm, th->lg);
+}
+/* New slots from the levels' present sizes (a sixteenth to spare), a new table and rate;
+ * the clock is re-anchored at the last candidate. */
+static void part_rebuild(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th) {
+  struct dg_dsmc_part *P = &d->part[p];
+  for (int i = 0; i < d->K; i++) {
+    size_t pi = pk_index(d, p, i);
+    uint32_t hi = d->phi[pi], len = hi - d->plo[pi], *cap = d->pcap + pi * L;
+    const uint32_t *b = d->pb + pi * L;
+    for (int l = 0; l < L; l++) {
+      uint32_t n = hi - b[l], c = n + n / 16 + 2;
+      cap[l] = l == 0 || c > len ? len : c;
+    }
+  }
+  if (P->R > 0) P->t0 += (double)(P->n - P->n0) / P->R;
+  P->n0 = P->n;
+  part_table(d, p, th);
+  P->st.rebuilds++;
+}
+
+/* Sort the grains of species j in sub-system p into classes (in place, American flag sort);
+ * a grain above the top bound raises it (returns 1 then). */
+static int sort_range(struct dg_dsmc *d, int p, int j) {
+  size_t pi = pk_index(d, p, j);
+  uint32_t lo = d->plo[pi], hi = d->phi[pi], *b = d->pb + pi * L;
+  float *U = d->pU + pi * L, mu = d->mu[j];
+  struct dg_grain *g = d->g;
+  uint32_t cnt[L] = {0}, next[L], end[L];
+  float top = 0;
+  for (uint32_t x = lo; x < hi; x++) {
+    float s = speed(g[x].v) + mu;
+    if (s > top) top = s;
+  }
+  int raised = top > U[L - 1];
+  if (raised) U[L - 1] = top * RAISE_MARGIN;
+  for (uint32_t x = lo; x < hi; x++) cnt[class_for(U, speed(g[x].v) + mu)]++;
+  uint32_t s = lo;
+  for (int c = 0; c < L; c++) b[c] = next[c] = s, s += cnt[c], end[c] = s;
+  for (int c = 0; c < L; c++)
+    while (next[c] < end[c]) {
+      int e = class_for(U, speed(g[next[c]].v) + mu);
+      if (e == c) next[c]++;
+      else grain_swap(g, next[c], next[e]++);
+    }
+  return raised;
+}
+
+/* Move the grain at *x (species j of part p) from class c to class e, by swaps with the
+ * grains at the class boundaries (which stay in their classes); *y, a position to follow,
+ * is updated if the grain there is moved. Returns 1 when a level outgrew its slots. */
+static int move_class(struct dg_dsmc *d, size_t pi, uint32_t *x, int c, int e, uint32_t *y) {
+  uint32_t *b = d->pb + pi * L, pos = *x;
+  int over = 0;
+  while (c < e) { /* up: swap with the last of class c, which then starts class c + 1 */
+    uint32_t t = --b[c + 1];
+    if (t != pos) {
+      grain_swap(d->g, pos, t);
+      if (y && *y == t) *y = pos;
+      pos = t;
+    }
+    c++;
+    over |= d->phi[pi] - b[c] > d->pcap[pi * L + c];
+  }
+  while (c > e) { /* down: swap with the first of class c, which then ends class c - 1 */
+    uint32_t t = b[c]++;
+    if (t != pos) {
+      grain_swap(d->g, pos, t);
+      if (y && *y == t) *y = pos;
+      pos = t;
+    }
+    c--;
+  }
+  *x = pos;
+  return over;
+}
 
 /* The grain store: 2 MB aligned and marked for transparent huge pages, because candidates
  * touch it at random (with 4 kB pages nearly every touch of a large system is a TLB miss). */
@@ -241,28 +341,59 @@ static void init_velocities(struct dg_dsmc *d, double T0) {
 }
 
 static int threads_alloc(struct dg_dsmc *d) {
-  /* a piece is at most 1.5/T of a batch (the load balance below keeps it there) */
-  int fail = 0, C = d->threads == 1 ? d->opt.batch : (3 * d->opt.batch) / (2 * d->threads) + 2;
-  uint32_t H = 1;
-  while (H < 4u * (uint32_t)C) H <<= 1; /* 2C keys at most: load factor <= 1/2 */
+  int fail = 0;
+  size_t KL = (size_t)d->K * L;
   d->thr = xcalloc(d->threads, sizeof *d->thr, &fail);
   if (fail) return dg_error_set(DG_EFAIL, "dsmc: out of memory");
   for (int t = 0; t < d->threads; t++) {
     struct dg_dsmc_thread *th = &d->thr[t];
-    th->ga = xcalloc(C, 4, &fail), th->gb = xcalloc(C, 4, &fail);
-    th->wacc = xcalloc(C, 4, &fail);
-    th->wphi = xcalloc(C, 4, &fail);
-    for (int c = 0; c < 6; c++) th->z[c] = xcalloc(C, 4, &fail);
-    for (int c = 0; c < 4; c++) th->w[c] = xcalloc(C, 4, &fail);
-    th->code = xcalloc(C, 4, &fail), th->defer = xcalloc(C, 4, &fail);
-    if (d->threads > 1) th->hash = xcalloc(H, 4, &fail), th->dirty = xcalloc(H, 4, &fail);
-    th->hmask = H - 1;
-    th->share = 1.0 / d->threads;
-    th->vseen = xcalloc(d->K, sizeof(float), &fail);
+    for (int c = 0; c < 16; c++) th->w[c] = xcalloc(CH, 4, &fail);
+    for (int c = 0; c < 6; c++) th->z[c] = xcalloc(CH, 4, &fail);
+    th->cx = xcalloc(CH, 4, &fail), th->cy = xcalloc(CH, 4, &fail);
+    th->code = xcalloc(CH, 4, &fail), th->ck = xcalloc(CH, 4, &fail);
+    size_t nq = KL > (size_t)d->K ? KL : (size_t)d->K;
+    th->q = xcalloc(nq, sizeof(double), &fail);
+    th->sm = xcalloc(nq, 4, &fail), th->lg = xcalloc(nq, 4, &fail);
     th->coll_species = xcalloc(d->K, 8, &fail);
     if (d->opt.pair_counts) th->coll_pairs = xcalloc((size_t)d->K * d->K, 8, &fail);
   }
   return fail ? dg_error_set(DG_EFAIL, "dsmc: out of memory for thread buffers") : DG_OK;
+}
+
+/* Sub-systems: ranges, partner slots and tables, S_i. */
+static int parts_build(struct dg_dsmc *d) {
+  int K = d->K, P = d->P, fail = 0;
+  size_t KL = (size_t)K * L;
+  d->part = xcalloc(P, sizeof *d->part, &fail);
+  d->plo = xcalloc((size_t)P * K, 4, &fail), d->phi = xcalloc((size_t)P * K, 4, &fail);
+  d->pb = xcalloc((size_t)P * KL, 4, &fail), d->pcap = xcalloc((size_t)P * KL, 4, &fail);
+  d->pU = xcalloc((size_t)P * KL, 4, &fail);
+  d->mu = xcalloc(K, 4, &fail);
+  d->ptop = xcalloc((size_t)P * KL, sizeof *d->ptop, &fail);
+  d->partner = xcalloc((size_t)K * K, sizeof *d->partner, &fail);
+  d->capP = xcalloc(K, 4, &fail);
+  d->S = xcalloc(K, 8, &fail);
+  if (fail) return dg_error_set(DG_EFAIL, "dsmc: out of memory for the pair tables");
+  for (int p = 0; p < P; p++)
+    for (int j = 0; j < K; j++) {
+      size_t pi = pk_index(d, p, j);
+      d->plo[pi] = (uint32_t)(d->off[j] + d->cnt[j] * (uint64_t)p / P);
+      d->phi[pi] = (uint32_t)(d->off[j] + d->cnt[j] * (uint64_t)(p + 1) / P);
+      d->part[p].N += d->phi[pi] - d->plo[pi];
+    }
+  for (int j = 0; j < K; j++) d->capP[j] = (uint32_t)((d->cnt[j] + P - 1) / P);
+  double Vp = d->V / P, c = d->opt.kernel == DG_KERNEL_PAPER ? 2 : 1;
+  struct dg_dsmc_thread *th = &d->thr[0];
+  for (int i = 0; i < K; i++) {
+    double S = 0;
+    for (int k = 0; k < K; k++) {
+      double s = 0.5 * (d->sigma[i] + d->sigma[k]), w = c * PI * s * s * d->capP[k] / Vp;
+      th->q[k] = w, S += w;
+    }
+    d->S[i] = S;
+    alias_build(d->partner + (size_t)i * K, th->q, NULL, (uint32_t)K, th->sm, th->lg);
+  }
+  return DG_OK;
 }
 
 int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
@@ -292,26 +423,27 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
                         (unsigned long long)N);
   }
   d->K = K, d->N = N, d->T_g = mx->T_g, d->V = p->N1 / n1;
-  if (d->opt.batch <= 0) {
-    uint64_t b = N / 64;
-    d->opt.batch = (int)(b < BATCH_MIN ? BATCH_MIN : b > BATCH_MAX ? BATCH_MAX : b);
+  int P = d->opt.partitions;
+  if (P <= 0)
+    for (P = 1; P < PART_MAX && (uint64_t)P * 2 * PART_GRAINS <= N;) P *= 2;
+  if (P & (P - 1) || P > PART_MAX) {
+    free(d);
+    return dg_error_set(DG_EINPUT, "dsmc: %d sub-systems; need a power of two up to %d", P,
+                        PART_MAX);
   }
+  d->P = P;
   d->thermostat = p->thermostat, d->h = p->h, d->seed = p->seed;
   dg_rng_init(&d->rng, d->seed);
-  d->threads = p->threads < 1 ? 1 : p->threads;
-  if (N < SERIAL_BELOW) d->threads = 1;
+  d->threads = p->threads < 1 ? 1 : p->threads > P ? P : p->threads;
   d->r = r;
   d->eps_const = eps_model == DG_EPS_CONSTANT;
   d->epsilon = r->epsilon;
   int fail = 0;
   d->off = xcalloc(K, 8, &fail), d->cnt = xcalloc(K, 8, &fail);
   d->m = xcalloc(K, 8, &fail), d->sigma = xcalloc(K, 8, &fail), d->gamma = xcalloc(K, 8, &fail);
-  d->vmax = xcalloc(K, 4, &fail);
   d->gtick = xcalloc(K, 4, &fail), d->tgm = xcalloc(K, 4, &fail);
   d->coll_species = xcalloc(K, 8, &fail);
   if (d->opt.pair_counts) d->coll_pairs = xcalloc((size_t)K * K, 8, &fail);
-  d->npairs = (uint32_t)((uint64_t)K * (K + 1) / 2);
-  d->alias = xcalloc(d->npairs, sizeof *d->alias, &fail);
   d->g = fail ? NULL : big_alloc(N * sizeof *d->g);
   if (!d->eps_const) d->sqrt_akappa = xcalloc((size_t)K * K, 4, &fail);
   if (fail || !d->g) {
@@ -340,18 +472,13 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
         d->sqrt_akappa[(size_t)i * K + k] = (float)sqrt(dg_akappa_pair(akappa, i + 1, k + 1));
   int st = threads_alloc(d);
   if (!st) st = chunks_build(d);
+  if (!st) st = parts_build(d);
   if (st) {
     dg_dsmc_free(d);
     return st;
   }
   init_velocities(d, p->T0);
-  dg_dsmc_measure(d, NULL, NULL); /* sets the bounds */
-  st = alias_build(d);
-  if (st) {
-    dg_dsmc_free(d);
-    return st;
-  }
-  d->st.rebuilds = 0;
+  epoch_start(d, 0);
   *dp = d;
   return DG_OK;
 }
@@ -361,52 +488,128 @@ void dg_dsmc_free(struct dg_dsmc *d) {
   if (d->thr)
     for (int t = 0; t < d->threads; t++) {
       struct dg_dsmc_thread *th = &d->thr[t];
-      free(th->ga), free(th->gb), free(th->code), free(th->defer);
-      free(th->wacc), free(th->wphi);
+      for (int c = 0; c < 16; c++) free(th->w[c]);
       for (int c = 0; c < 6; c++) free(th->z[c]);
-      for (int c = 0; c < 4; c++) free(th->w[c]);
-      free(th->hash), free(th->dirty), free(th->vseen);
+      free(th->cx), free(th->cy), free(th->code), free(th->ck);
+      free(th->q), free(th->sm), free(th->lg);
       free(th->coll_species), free(th->coll_pairs);
     }
   free(d->thr);
-  free(d->off), free(d->cnt), free(d->m), free(d->sigma), free(d->gamma), free(d->vmax);
+  free(d->off), free(d->cnt), free(d->m), free(d->sigma), free(d->gamma);
   free(d->gtick), free(d->tgm);
-  free(d->coll_species), free(d->coll_pairs), free(d->alias), free(d->g), free(d->sqrt_akappa);
+  free(d->coll_species), free(d->coll_pairs), free(d->g), free(d->sqrt_akappa);
+  free(d->part), free(d->plo), free(d->phi), free(d->pb), free(d->pcap), free(d->pU);
+  free(d->mu), free(d->ptop), free(d->partner), free(d->capP), free(d->S);
   free(d->ch_sp), free(d->ch_lo), free(d->ch_f);
   free(d);
 }
 
 double dg_dsmc_bytes(const struct dg_dsmc *d) {
+  size_t KL = (size_t)d->K * L;
   double b = (double)d->N * sizeof *d->g + sizeof *d;
-  b += d->K * (8.0 * 5 + 4 + 8) + (double)d->npairs * sizeof *d->alias;
+  b += d->K * (8.0 * 5 + 4 * 4 + 8 + 8) + (double)d->K * d->K * sizeof *d->partner;
+  b += d->P * (sizeof *d->part + 8.0 * d->K + KL * (12.0 + sizeof *d->ptop));
   if (d->sqrt_akappa) b += 4.0 * d->K * d->K;
   if (d->coll_pairs) b += 8.0 * d->K * d->K * (1 + d->threads);
-  uint32_t H = d->threads > 1 ? d->thr[0].hmask + 1 : 0;
-  b += 64.0 * d->opt.batch + d->threads * (8.0 * H + 12.0 * d->K);
+  b += d->threads * (CH * 4.0 * 26 + KL * 16.0 + 8.0 * d->K);
+  b += d->nchunk * (4 + 8 + 24.0);
   return b;
 }
 
-/* ---- one candidate ------------------------------------------------------------------ */
-struct batch {
-  int done, nthreads;
-  uint64_t n0;          /* first candidate */
-  uint64_t B;           /* candidates in the batch */
-  double t0, invR;      /* time before the batch, time per candidate */
-  int kick;             /* a paper/gaussian step follows the batch */
-  double kick_dt;       /* its time step */
-  uint32_t kick_step;   /* its number (random stream) */
-};
-
-static inline void note_speed(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int j,
-                              const float v[3]) {
-  float s2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-  if (s2 > d->vmax[j] * d->vmax[j]) {
-    float s = sqrtf(s2);
-    if (s > th->vseen[j]) th->vseen[j] = s;
-    th->raised = 1;
+/* ---- epochs: bounds, margins, exchange, sorting ------------------------------------- */
+/* Exchange between sub-systems p and p ^ bit (bit = 2^(mixes mod log2 P)): for each species,
+ * the grains at the same offset in the two ranges trade places with probability 1/2. Over
+ * log2 P epochs every sub-system has exchanged with every other. */
+static void mix_pass(struct dg_dsmc *d) {
+  struct dg_rng rng = rng_of(d);
+  int lg = 0;
+  while ((1 << lg) < d->P) lg++;
+  int bit = 1 << (int)(d->st.mixes % (uint64_t)lg), K = d->K, tasks = K * d->P / 2;
+  uint32_t sub = (uint32_t)d->st.mixes;
+#pragma omp parallel for schedule(dynamic, 8) num_threads(d->threads)
+  for (int t = 0; t < tasks; t++) {
+    int j = t % K, h = t / K;                      /* h-th pair: p has the bit clear */
+    int p = (h & (bit - 1)) | ((h & ~(bit - 1)) << 1), q = p | bit;
+    size_t a = pk_index(d, p, j), b = pk_index(d, q, j);
+    uint32_t n = d->phi[a] - d->plo[a], nb = d->phi[b] - d->plo[b];
+    if (nb < n) n = nb;
+    for (uint32_t x0 = 0; x0 < n; x0 += 128) {
+      uint32_t w[4];
+      dg_rng_block(&rng, (uint64_t)j << 40 | (uint64_t)p << 32 | x0 >> 7, sub, DG_RNG_MIX, w);
+      for (uint32_t x = x0; x < n && x < x0 + 128; x++)
+        if (w[(x >> 5) & 3] >> (x & 31) & 1) grain_swap(d->g, d->plo[a] + x, d->plo[b] + x);
+    }
   }
+  d->st.mixes++;
 }
 
+/* The start of an epoch (swap: after an exchange): from the stored velocities, each
+ * species' thermal speed s and largest speed; the thermostat margins; the class bounds
+ * s QB + mu (top: above the largest speed); every range sorted; new tables; the epoch's
+ * length (about one collision per grain, from the Maxwellian collision frequencies). */
+static void epoch_start(struct dg_dsmc *d, int swap) {
+  int K = d->K;
+  if (swap && d->P > 1) mix_pass(d);
+#pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
+  for (uint64_t ch = 0; ch < d->nchunk; ch++) {
+    double s2 = 0;
+    float vm = 0;
+    for (uint64_t a = d->ch_lo[ch], hi = chunk_end(d, ch); a < hi; a++) {
+      const float *v = d->g[a].v;
+      float q = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+      s2 += q;
+      if (q > vm) vm = q;
+    }
+    d->ch_f[3 * ch] = s2, d->ch_f[3 * ch + 2] = sqrtf(vm);
+  }
+  double *sth = d->thr[0].q; /* K L doubles of scratch: s in [0, K), vmax in [K, 2K) */
+  for (int j = 0; j < 2 * K; j++) sth[j] = 0;
+  for (uint64_t ch = 0; ch < d->nchunk; ch++) {
+    int j = d->ch_sp[ch];
+    sth[j] += d->ch_f[3 * ch];
+    if (d->ch_f[3 * ch + 2] > sth[K + j]) sth[K + j] = d->ch_f[3 * ch + 2];
+  }
+  for (int j = 0; j < K; j++) {
+    double s = d->cnt[j] ? sqrt(sth[j] / (3.0 * d->cnt[j])) : 1;
+    sth[j] = s > 1e-30 ? s : 1e-30;
+  }
+  /* collision frequencies nu_j = sum_k pi sigma_jk^2 n_k <|g_jk|> of Maxwellians, and the
+   * margin: c times the OU drift sqrt((T_g/m)(1 - exp(-2 gamma / nu))) over 1/nu */
+  double c_mu = d->opt.margin > 0 ? d->opt.margin : d->opt.margin < 0 ? 0 : MARGIN, rate = 0;
+  for (int j = 0; j < K; j++) {
+    double nu = 0;
+    for (int k = 0; k < K; k++) {
+      double s = 0.5 * (d->sigma[j] + d->sigma[k]);
+      nu += PI * s * s * (double)d->cnt[k] / d->V * sqrt(8 / PI) *
+            sqrt(sth[j] * sth[j] + sth[k] * sth[k]);
+    }
+    rate += (double)d->cnt[j] * nu;
+    double mu = 0;
+    if (d->thermostat == DG_THERMO_EXACT && d->gamma[j] > 0 && nu > 0)
+      mu = c_mu * sqrt(d->T_g / d->m[j] * -expm1(-2 * d->gamma[j] / nu));
+    d->mu[j] = (float)mu;
+  }
+  d->dt_mix = rate > 0 ? (double)d->N / rate : 1;
+  d->t_mix = d->t + d->dt_mix;
+  for (int p = 0; p < d->P; p++)
+    for (int j = 0; j < K; j++) {
+      float *U = d->pU + pk_index(d, p, j) * L, s = (float)sth[j], mu = d->mu[j];
+      for (int l = 0; l < L - 1; l++) U[l] = s * QB[l] + mu;
+      float top = (float)sth[K + j] + mu;
+      U[L - 1] = (top > 1.1f * U[L - 2] ? top : 1.1f * U[L - 2]) * RAISE_MARGIN;
+    }
+  int tasks = d->P * K;
+#pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
+  for (int t = 0; t < tasks; t++)
+    if (sort_range(d, t / K, t % K)) {
+#pragma omp atomic
+      d->part[t / K].st.raises++;
+    }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(d->threads)
+  for (int p = 0; p < d->P; p++) part_rebuild(d, p, &d->thr[omp_get_thread_num()]);
+}
+
+/* ---- one candidate ------------------------------------------------------------------ */
 /* The exact OU transition of grain G (species j) from its time stamp to `now`, with the
  * noise z[z0 .. z0+2][cx]; v is its velocity, updated in place. */
 static inline void ou_touch(const struct dg_dsmc *d, struct dg_grain *G, int j, uint32_t now,
@@ -419,70 +622,68 @@ static inline void ou_touch(const struct dg_dsmc *d, struct dg_grain *G, int j, 
   }
 }
 
-/* Candidate c of the thread's piece (number n, time t): grains a (species i), b (species k). */
-static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int cx, uint64_t n,
-                      double t) {
-  uint32_t code = th->code[cx];
-  int i = (int)(code >> 16), k = (int)(code & 0xffff);
-  struct dg_grain *A = d->g + th->ga[cx], *Bg = d->g + th->gb[cx];
-  float va[3] = {A->v[0], A->v[1], A->v[2]}, vb[3] = {Bg->v[0], Bg->v[1], Bg->v[2]};
-  float vs = d->vmax[i] + d->vmax[k];
-  float u = dg_u01f(th->wacc[cx]) * vs, e[3];
-  int exact = d->thermostat == DG_THERMO_EXACT;
-  uint32_t now = exact ? tick_of(d, t) : 0;
-  /* Two stages with one uniform u: |g| <= |v_1| + vmax_2, so u (vmax_i + vmax_k) >= |v_1| +
-   * vmax_2 rejects before grain 2 is looked at (it stays at its own time). Grain 1 is the one
-   * of the species with the larger bound, which makes this early rejection most frequent. */
-  int a_first = d->vmax[i] >= d->vmax[k];
-  if (a_first) {
-    if (exact) ou_touch(d, A, i, now, th->z, 0, cx, va);
-    note_speed(d, th, i, va);
-    if (u >= sqrtf(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]) + d->vmax[k]) {
-      for (int c = 0; c < 3; c++) A->v[c] = va[c];
-      return;
-    }
-    if (exact) ou_touch(d, Bg, k, now, th->z, 3, cx, vb);
-    note_speed(d, th, k, vb);
-  } else {
-    if (exact) ou_touch(d, Bg, k, now, th->z, 3, cx, vb);
-    note_speed(d, th, k, vb);
-    if (u >= sqrtf(vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]) + d->vmax[i]) {
-      for (int c = 0; c < 3; c++) Bg->v[c] = vb[c];
-      return;
-    }
-    if (exact) ou_touch(d, A, i, now, th->z, 0, cx, va);
-    note_speed(d, th, i, va);
+/* The class a grain of speed s (margin included) belongs to, raising the top bound when it
+ * is faster than that; *raised is set then. */
+static inline int reclass(float *U, float s, struct dg_dsmc_part *P, int *raised) {
+  int e = class_for(U, s);
+  if (e >= 0) return e;
+  U[L - 1] = s * RAISE_MARGIN;
+  P->st.raises++;
+  *raised = 1;
+  return L - 1;
+}
+
+/* Candidate c of the current draw of sub-system p at time t. Returns 1 when the table must
+ * be rebuilt (a bound was raised or a level outgrew its slots). */
+static int candidate(const struct dg_dsmc *dc, int p, struct dg_dsmc_thread *th, int c,
+                     double t) {
+  struct dg_dsmc *d = (struct dg_dsmc *)dc;
+  struct dg_dsmc_part *P = &d->part[p];
+  uint32_t code = th->code[c], x = th->cx[c], y = th->cy[c];
+  int i = (int)(code / L), l = (int)(code % L), k = (int)th->ck[c];
+  size_t pi = pk_index(d, p, i), pk = pk_index(d, p, k);
+  const uint32_t *bi = d->pb + pi * L, *bk = d->pb + pk * L;
+  if (x < bi[l] || y >= d->phi[pk] || x == y) {
+    P->st.nulls++;
+    return 0;
+  }
+  int ca = class_at(bi, x), cb = class_at(bk, y);
+  float *Ui = d->pU + pi * L, *Uk = d->pU + pk * L;
+  float vs = Ui[ca] + Uk[cb], u = dg_u01f(th->w[6][c]) * vs, e[3];
+  struct dg_grain *A = d->g + x, *B = d->g + y;
+  float va[3] = {A->v[0], A->v[1], A->v[2]}, vb[3] = {B->v[0], B->v[1], B->v[2]};
+  if (d->thermostat == DG_THERMO_EXACT) {
+    uint32_t now = tick_of(d, t);
+    ou_touch(d, A, i, now, th->z, 0, c, va);
+    ou_touch(d, B, k, now, th->z, 3, c, vb);
   }
   float g[3] = {va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]};
   if (d->opt.kernel == DG_KERNEL_PAPER) {
-    /* e uniform on the sphere, accepted with probability |g.e| / (vmax_i + vmax_k). */
-    uint32_t w3[4];
-    dg_rng_block(&d->rng, n, 3, DG_RNG_CAND, w3);
-    dg_unit_vector(w3[0], th->wphi[cx], e);
+    /* e uniform on the sphere, accepted with probability |g.e| / (U_a + U_b) */
+    dg_unit_vector(th->w[14][c], th->w[7][c], e);
     float ge = fabsf(g[0] * e[0] + g[1] * e[1] + g[2] * e[2]);
-    if (ge > vs) th->st.overshoots++;
+    if (ge > vs) P->st.overshoots++;
     if (u >= ge) goto store;
   } else {
-    /* Accepted with probability |g| / (vmax_i + vmax_k); then e from the kernel |g.e|: in the
-     * frame of g, |cos theta| = sqrt(U) has density 2 |cos theta|, the azimuth is uniform. */
+    /* accepted with probability |g| / (U_a + U_b); then e from the kernel |g.e|: in the
+     * frame of g, |cos theta| = sqrt(U) has density 2 |cos theta|, the azimuth is uniform */
     float gn = sqrtf(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    if (gn > vs) th->st.overshoots++;
+    if (gn > vs) P->st.overshoots++;
     if (u >= gn) goto store;
-    uint32_t w3[4];
-    dg_rng_block(&d->rng, n, 3, DG_RNG_CAND, w3);
-    float c = sqrtf(dg_u01f(w3[0])), sn = sqrtf(fmaxf(0.0f, 1 - c * c));
-    float phi = 6.283185307179586f * (float)(th->wphi[cx] >> 8) * 0x1p-24f;
+    float cs = sqrtf(dg_u01f(th->w[14][c])), sn = sqrtf(fmaxf(0.0f, 1 - cs * cs));
+    float phi = 6.283185307179586f * (float)(th->w[7][c] >> 8) * 0x1p-24f;
     float cp = cosf(phi) * sn, sp = sinf(phi) * sn;
     float nx = g[0] / gn, ny = g[1] / gn, nz = g[2] / gn;
     /* an orthonormal basis (p, q) of the plane normal to g (Duff et al., JCGT 6, 2017) */
     float sg = copysignf(1.0f, nz), aa = -1.0f / (sg + nz), bb = nx * ny * aa;
     float px = 1 + sg * nx * nx * aa, py = sg * bb, pz = -sg * nx;
     float qx = bb, qy = sg + ny * ny * aa, qz = -ny;
-    e[0] = c * nx + cp * px + sp * qx;
-    e[1] = c * ny + cp * py + sp * qy;
-    e[2] = c * nz + cp * pz + sp * qz;
+    e[0] = cs * nx + cp * px + sp * qx;
+    e[1] = cs * ny + cp * py + sp * qy;
+    e[2] = cs * nz + cp * pz + sp * qz;
   }
-  th->st.collisions++;
+  P->st.collisions++;
+  P->acc_kick++;
   if (!d->opt.no_collisions) {
     double eps = d->epsilon;
     if (!d->eps_const) {
@@ -492,92 +693,126 @@ static void candidate(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int cx
       eps = eps < 0 ? 0 : eps > 1 ? 1 : eps;
     }
     dg_dsmc_collide(va, vb, d->m[i], d->m[k], e, eps);
-    note_speed(d, th, i, va);
-    note_speed(d, th, k, vb);
     th->coll_species[i]++;
     th->coll_species[k]++;
     if (th->coll_pairs) th->coll_pairs[(size_t)i * d->K + k]++;
   }
 store:
-  for (int c = 0; c < 3; c++) A->v[c] = va[c], Bg->v[c] = vb[c];
+  for (int q = 0; q < 3; q++) A->v[q] = va[q], B->v[q] = vb[q];
+  int raised = 0, over = 0;
+  int ea = reclass(Ui, speed(va) + d->mu[i], P, &raised);
+  if (ea != ca) over |= move_class(d, pi, &x, ca, ea, &y);
+  int eb = reclass(Uk, speed(vb) + d->mu[k], P, &raised);
+  if (eb != cb) over |= move_class(d, pk, &y, cb, eb, NULL);
+  return raised | over;
 }
 
-/* Phase A: the random numbers of the thread's candidates (vectorised), their pairs and
- * grains, prefetches, and the hash set of the grains. */
-static void phase_draw(const struct dg_dsmc *d, struct dg_dsmc_thread *th,
-                       const struct dg_rng *rng, int hashed) {
-  int len = th->len;
+/* The random numbers of candidates n0 .. n0 + len - 1 of sub-system p (vectorised) and what
+ * the present tables make of them. Block 0: the (species, level) entry (two words), the
+ * carrier slot, the partner species; block 1: its second word, the partner slot, the
+ * acceptance, the azimuth; block 2 and words 0, 1 of block 3: six OU normals; word 2 of
+ * block 3: the polar angle of e. */
+static void draw(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, uint64_t n0,
+                 int len) {
+  struct dg_rng rng = rng_of(d);
+  uint64_t idx = (uint64_t)p << 40 | n0;
   uint32_t **w = th->w;
-  if (hashed) memset(th->hash, 0, (th->hmask + 1) * sizeof *th->hash);
-  dg_rng_fill(rng, th->n0, len, 0, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
-  for (int c = 0; c < len; c++) {
-    const struct dg_alias_entry *en = &d->alias[dg_uint_below(w[0][c], d->npairs)];
-    uint32_t code = w[1][c] < en->thresh ? en->self : en->alias;
-    int i = (int)(code >> 16), k = (int)(code & 0xffff);
-    uint32_t a = (uint32_t)dg_uint_below(w[2][c], (uint32_t)d->cnt[i]), b;
-    if (i == k) {
-      b = dg_uint_below(w[3][c], (uint32_t)d->cnt[i] - 1);
-      if (b >= a) b++;
-      b += (uint32_t)d->off[i];
-    } else {
-      b = (uint32_t)d->off[k] + dg_uint_below(w[3][c], (uint32_t)d->cnt[k]);
-    }
-    a += (uint32_t)d->off[i];
-    th->ga[c] = a, th->gb[c] = b, th->code[c] = code;
-    if (hashed) {
-      hset_put(th->hash, th->hmask, a);
-      hset_put(th->hash, th->hmask, b);
-    }
-  }
-  /* block 2: words 0, 1 the last OU normals, word 2 the acceptance, word 3 the azimuth; block 1
-   * four OU normals; block 3 (drawn only on acceptance) |cos theta| of the direction. */
-  dg_rng_fill(rng, th->n0, len, 2, DG_RNG_CAND, w[0], w[1], th->wacc, th->wphi);
+  dg_rng_fill(&rng, idx, len, 0, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
+  dg_rng_fill(&rng, idx, len, 1, DG_RNG_CAND, w[4], w[5], w[6], w[7]);
+  dg_rng_fill(&rng, idx, len, 3, DG_RNG_CAND, w[12], w[13], w[14], w[15]);
   if (d->thermostat == DG_THERMO_EXACT) {
-    dg_normals_fill(len, w[0], w[1], th->z[4], th->z[5]);
-    dg_rng_fill(rng, th->n0, len, 1, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
-    dg_normals_fill(len, w[0], w[1], th->z[0], th->z[1]);
-    dg_normals_fill(len, w[2], w[3], th->z[2], th->z[3]);
+    dg_rng_fill(&rng, idx, len, 2, DG_RNG_CAND, w[8], w[9], w[10], w[11]);
+    dg_normals_fill(len, w[8], w[9], th->z[0], th->z[1]);
+    dg_normals_fill(len, w[10], w[11], th->z[2], th->z[3]);
+    dg_normals_fill(len, w[12], w[13], th->z[4], th->z[5]);
+  }
+  int K = d->K;
+  uint32_t ntop = (uint32_t)K * L;
+  const struct dg_alias_entry *top = d->ptop + (size_t)p * ntop;
+  for (int c = 0; c < len; c++) {
+    uint32_t code = alias_draw(top, ntop, w[0][c], w[1][c]);
+    int i = (int)(code / L);
+    size_t pi = pk_index(d, p, i);
+    uint32_t cap = d->pcap[pi * L + code % L];
+    uint32_t k = alias_draw(d->partner + (size_t)i * K, (uint32_t)K, w[3][c], w[4][c]);
+    th->code[c] = code, th->ck[c] = k;
+    th->cx[c] = d->phi[pi] - cap + dg_uint_below(w[2][c], cap);
+    th->cy[c] = d->plo[pk_index(d, p, (int)k)] + dg_uint_below(w[5][c], d->capP[k]);
   }
 }
 
-/* Phase B: run the thread's candidates, deferring those that share a grain with an earlier
- * thread's piece. */
-static void phase_run(const struct dg_dsmc *d, struct dg_dsmc_thread *th, int tid,
-                      const struct batch *bt) {
-  double w0 = omp_get_wtime();
-  th->ndefer = 0;
-  int dirty = 0;
-  for (int c = 0; c < PREFETCH && c < th->len; c++) {
-    __builtin_prefetch(d->g + th->ga[c], 1, 3);
-    __builtin_prefetch(d->g + th->gb[c], 1, 3);
-  }
-  for (int c = 0; c < th->len; c++) {
-    uint32_t a = th->ga[c], b = th->gb[c];
-    if (c + PREFETCH < th->len) {
-      __builtin_prefetch(d->g + th->ga[c + PREFETCH], 1, 3);
-      __builtin_prefetch(d->g + th->gb[c + PREFETCH], 1, 3);
-    }
-    if (tid > 0) {
-      int clash = 0;
-      for (int s = 0; s < tid && !clash; s++) {
-        const struct dg_dsmc_thread *o = &d->thr[s];
-        clash = hset_has(o->hash, o->hmask, a) || hset_has(o->hash, o->hmask, b);
+/* paper: v <- f v + xi e sqrt(3 (T_g/m)(1 - f^2)) (Eq. vthch, e a random unit vector);
+ * gaussian: v <- f v + sqrt((T_g/m)(1 - f^2)) z, z three normals; f = exp(-gamma dt); over
+ * the grains of sub-system p, at time t; then its ranges are sorted again. */
+static void part_kick(struct dg_dsmc *d, int p, double t, struct dg_dsmc_thread *th) {
+  struct dg_rng rng = rng_of(d);
+  struct dg_dsmc_part *P = &d->part[p];
+  int paper = d->thermostat == DG_THERMO_PAPER;
+  uint32_t step = (uint32_t)P->kicks;
+  for (int j = 0; j < d->K; j++) {
+    size_t pi = pk_index(d, p, j);
+    float f, s2;
+    ou_factors(d, j, t - P->t_kick, &f, &s2);
+    float s = sqrtf(paper ? 3 * s2 : s2);
+    for (uint32_t a = d->plo[pi]; a < d->phi[pi]; a++) {
+      uint32_t w[4];
+      float z[4];
+      dg_rng_block(&rng, a, step, DG_RNG_KICK, w);
+      if (paper) {
+        float e[3];
+        dg_normal2f(w[0], w[1], &z[0], &z[3]); /* xi = z[0]; z[3] unused */
+        dg_unit_vector(w[2], w[3], e);
+        z[1] = z[0] * e[1], z[2] = z[0] * e[2], z[0] *= e[0];
+      } else {
+        dg_normal2f(w[0], w[1], &z[0], &z[1]);
+        dg_normal2f(w[2], w[3], &z[2], &z[3]);
       }
-      if (!clash && dirty)
-        clash = hset_has(th->dirty, th->hmask, a) || hset_has(th->dirty, th->hmask, b);
-      if (clash) {
-        if (!dirty) memset(th->dirty, 0, (th->hmask + 1) * sizeof *th->dirty);
-        dirty = 1;
-        hset_put(th->dirty, th->hmask, a);
-        hset_put(th->dirty, th->hmask, b);
-        th->defer[th->ndefer++] = (uint32_t)c;
-        continue;
+      float *v = d->g[a].v;
+      for (int c = 0; c < 3; c++) v[c] = f * v[c] + s * z[c];
+    }
+    P->st.raises += (uint64_t)sort_range(d, p, j);
+  }
+  P->t_kick = t;
+  P->kicks++;
+  P->st.kicks++;
+  P->acc_kick = 0;
+  part_rebuild(d, p, th);
+}
+
+/* Sub-system p runs its candidates up to time t_stop. */
+static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double t_stop) {
+  struct dg_dsmc_part *P = &d->part[p];
+  int kicking = d->thermostat != DG_THERMO_EXACT && !d->opt.no_gas;
+  double tk = ceil((double)P->N * d->h);
+  uint64_t target = tk < 1 ? 1 : (uint64_t)tk;
+  while (P->R > 0) {
+    double room = floor((t_stop - P->t0) * P->R) - (double)(P->n - P->n0);
+    if (room < 1) break;
+    int len = room < CH ? (int)room : CH;
+    draw(d, p, th, P->n, len);
+    for (int c = 0; c < PREFETCH && c < len; c++) {
+      __builtin_prefetch(d->g + th->cx[c], 1, 3);
+      __builtin_prefetch(d->g + th->cy[c], 1, 3);
+    }
+    for (int c = 0; c < len; c++) {
+      if (c + PREFETCH < len) {
+        __builtin_prefetch(d->g + th->cx[c + PREFETCH], 1, 3);
+        __builtin_prefetch(d->g + th->cy[c + PREFETCH], 1, 3);
+      }
+      P->n++;
+      P->st.candidates++;
+      double t = P->t0 + (double)(P->n - P->n0) / P->R;
+      int rebuild = candidate(d, p, th, c, t);
+      if (kicking && P->acc_kick >= target) {
+        part_kick(d, p, t, th);
+        break;
+      }
+      if (rebuild) {
+        part_rebuild(d, p, th);
+        break;
       }
     }
-    uint64_t n = th->n0 + c;
-    candidate(d, th, c, n, bt->t0 + (double)(n - bt->n0 + 1) * bt->invR);
   }
-  th->run_s = omp_get_wtime() - w0;
 }
 
 /* ---- passes over all grains --------------------------------------------------------- */
@@ -601,53 +836,6 @@ static inline uint64_t chunk_end(const struct dg_dsmc *d, uint64_t ch) {
   int j = d->ch_sp[ch];
   uint64_t end = d->off[j] + d->cnt[j];
   return d->ch_lo[ch] + CHUNK < end ? d->ch_lo[ch] + CHUNK : end;
-}
-/* The largest speed of each species from the chunk maxima in ch_f[3 ch + 2]. */
-static void chunk_vmax(const struct dg_dsmc *d, float *out, float margin_base) {
-  uint64_t c = 0;
-  for (int j = 0; j < d->K; j++) {
-    float vm = 0;
-    for (uint64_t a = 0; a < d->cnt[j]; a += CHUNK, c++)
-      if (d->ch_f[3 * c + 2] > vm) vm = (float)d->ch_f[3 * c + 2];
-    float margin = margin_base;
-    if (margin_base > 1) margin += d->cnt[j] > 0 ? 1.0f / sqrtf((float)d->cnt[j]) : 0;
-    out[j] = vm > 0 ? vm * margin : 1e-30f;
-  }
-}
-
-/* paper: v <- f v + xi e sqrt(3 (T_g/m)(1 - f^2)) (Eq. vthch, e a random unit vector);
- * gaussian: v <- f v + sqrt((T_g/m)(1 - f^2)) z, z three normals; f = exp(-gamma dt).
- * Each chunk also records its largest speed. A work-shared loop: called inside a parallel
- * region every thread must call it. */
-static void kick_pass(struct dg_dsmc *d, double dt, uint32_t step) {
-  struct dg_rng rng = rng_of(d);
-  int paper = d->thermostat == DG_THERMO_PAPER;
-#pragma omp for schedule(dynamic, 4)
-  for (uint64_t ch = 0; ch < d->nchunk; ch++) {
-    int j = d->ch_sp[ch];
-    float f, s2, vm = 0;
-    ou_factors(d, j, dt, &f, &s2);
-    float s = sqrtf(paper ? 3 * s2 : s2);
-    for (uint64_t a = d->ch_lo[ch], hi = chunk_end(d, ch); a < hi; a++) {
-      uint32_t w[4];
-      float z[4];
-      dg_rng_block(&rng, a, step, DG_RNG_KICK, w);
-      if (paper) {
-        float e[3];
-        dg_normal2f(w[0], w[1], &z[0], &z[3]); /* xi = z[0]; z[3] unused */
-        dg_unit_vector(w[2], w[3], e);
-        z[1] = z[0] * e[1], z[2] = z[0] * e[2], z[0] *= e[0];
-      } else {
-        dg_normal2f(w[0], w[1], &z[0], &z[1]);
-        dg_normal2f(w[2], w[3], &z[2], &z[3]);
-      }
-      float *v = d->g[a].v;
-      for (int c = 0; c < 3; c++) v[c] = f * v[c] + s * z[c];
-      float sp = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-      if (sp > vm) vm = sp;
-    }
-    d->ch_f[3 * ch + 2] = sqrtf(vm);
-  }
 }
 
 void dg_dsmc_sync(struct dg_dsmc *d) {
@@ -684,13 +872,11 @@ void dg_dsmc_measure(struct dg_dsmc *d, double *T, double *a2) {
   for (uint64_t ch = 0; ch < d->nchunk; ch++) {
     int j = d->ch_sp[ch];
     double a2s = 0, a4s = 0, sig2 = d->T_g / d->m[j], f2 = 1, q = 0;
-    float vm = 0;
     uint32_t last = UINT32_MAX;
     for (uint64_t a = d->ch_lo[ch], hi = chunk_end(d, ch); a < hi; a++) {
       const struct dg_grain *G = d->g + a;
       double v2 = (double)G->v[0] * G->v[0] + (double)G->v[1] * G->v[1] +
                   (double)G->v[2] * G->v[2];
-      if ((float)v2 > vm) vm = (float)v2;
       if (exact && G->tick != now && d->gamma[j] > 0) {
         /* E[v^2(t)] = f^2 v0^2 + 3 s^2, E[v^4(t)] = f^4 v0^4 + 10 f^2 s^2 v0^2 + 15 s^4,
          * s^2 = (T_g/m)(1 - f^2): v(t) = f v0 + s z given v0. */
@@ -705,7 +891,7 @@ void dg_dsmc_measure(struct dg_dsmc *d, double *T, double *a2) {
         a4s += v2 * v2;
       }
     }
-    d->ch_f[3 * ch] = a2s, d->ch_f[3 * ch + 1] = a4s, d->ch_f[3 * ch + 2] = sqrtf(vm);
+    d->ch_f[3 * ch] = a2s, d->ch_f[3 * ch + 1] = a4s;
   }
   uint64_t c = 0;
   for (int j = 0; j < d->K; j++) {
@@ -715,126 +901,21 @@ void dg_dsmc_measure(struct dg_dsmc *d, double *T, double *a2) {
     if (T) T[j] = n > 0 ? d->m[j] * A2 / (3 * n) : NAN;
     if (a2) a2[j] = n > 0 ? 0.6 * (A4 / n) / ((A2 / n) * (A2 / n)) - 1 : NAN;
   }
-  /* Tighten the bounds to the largest stored speeds, with a margin (larger for species of
-   * few grains, whose stored speeds say least about the current ones). Between
-   * paper/gaussian steps the stored speeds are the current ones. */
-  chunk_vmax(d, d->vmax, RAISE_MARGIN);
-  if (d->alias && d->R > 0) alias_build(d);
 }
+
 
 /* ---- the loop ----------------------------------------------------------------------- */
-static void plan(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop, struct batch *bt) {
-  bt->done = d->t >= t_end || (stop && *stop);
-  if (bt->done) return;
-  uint64_t cap = (uint64_t)d->opt.batch;
-  double need = ceil((t_end - d->t) * d->R);
-  uint64_t B = need < (double)cap ? (uint64_t)(need < 1 ? 1 : need) : cap;
-  if (d->thermostat != DG_THERMO_EXACT && !d->opt.no_gas) {
-    /* the step comes after ceil(N h) collisions; a batch overshoots by at most N h / 64 */
-    uint64_t target = (uint64_t)ceil(d->N * d->h), left = target > d->acc_kick ? target - d->acc_kick : 0;
-    uint64_t lim = left > target / 64 ? left : target / 64;
-    if (lim < 1) lim = 1;
-    if (B > lim) B = lim;
+/* d->st: the sub-systems' counters summed (mixes are counted in d->st itself). */
+static void stats_sum(struct dg_dsmc *d) {
+  uint64_t mixes = d->st.mixes;
+  memset(&d->st, 0, sizeof d->st);
+  for (int p = 0; p < d->P; p++) {
+    const struct dg_dsmc_stats *s = &d->part[p].st;
+    d->st.candidates += s->candidates, d->st.collisions += s->collisions;
+    d->st.nulls += s->nulls, d->st.raises += s->raises, d->st.overshoots += s->overshoots;
+    d->st.kicks += s->kicks, d->st.rebuilds += s->rebuilds;
   }
-  bt->invR = 1 / d->R;
-  if (d->thermostat == DG_THERMO_EXACT &&
-      (d->t + (double)(B + 1) * bt->invR - d->t_base) / d->tick > 4294967000.0)
-    dg_dsmc_sync(d);
-  bt->n0 = d->ncand, bt->B = B, bt->t0 = d->t;
-  /* Pieces in proportion to each thread's measured speed: thread t > 0 also checks the
-   * earlier threads' sets, so it is slower. Any split gives the same result (the scheme is
-   * serial-equivalent), so this timing-based choice does not touch reproducibility. */
-  double cum = 0;
-  uint64_t s = 0;
-  for (int t = 0; t < bt->nthreads; t++) {
-    cum += d->thr[t].share;
-    uint64_t e = t == bt->nthreads - 1 ? B : (uint64_t)(cum * (double)B);
-    if (e > B) e = B;
-    if (e < s) e = s;
-    d->thr[t].n0 = bt->n0 + s;
-    d->thr[t].len = (int)(e - s);
-    s = e;
-  }
-}
-
-/* New shares from the speeds of the last batch (candidates per second of phase B), smoothed,
- * each kept within [0.5, 1.5]/T. */
-static void rebalance(struct dg_dsmc *d, int T) {
-  double rate[256], sum = 0;
-  for (int t = 0; t < T; t++) {
-    struct dg_dsmc_thread *th = &d->thr[t];
-    rate[t] = th->run_s > 0 && th->len > 0 ? th->len / th->run_s : 0;
-    if (rate[t] <= 0) return;
-    sum += rate[t];
-  }
-  double tot = 0;
-  for (int t = 0; t < T; t++) {
-    double f = 0.8 * d->thr[t].share + 0.2 * rate[t] / sum;
-    f = f < 0.5 / T ? 0.5 / T : f > 1.5 / T ? 1.5 / T : f;
-    d->thr[t].share = f, tot += f;
-  }
-  for (int t = 0; t < T; t++) d->thr[t].share /= tot;
-}
-
-/* Phase C: replay deferred candidates, add up counts, raise bounds, time; says whether a
- * paper/gaussian step is due (bt->kick). */
-static void finish(struct dg_dsmc *d, struct batch *bt) {
-  for (int t = 1; t < bt->nthreads; t++) {
-    struct dg_dsmc_thread *th = &d->thr[t];
-    for (int x = 0; x < th->ndefer; x++) {
-      int c = (int)th->defer[x];
-      uint64_t n = th->n0 + c;
-      candidate(d, th, c, n, bt->t0 + (double)(n - bt->n0 + 1) * bt->invR);
-    }
-    d->st.deferred += th->ndefer;
-  }
-  /* Bounds: the largest speed seen above each bound, over all threads (as one thread would
-   * have seen it), raises the bound once. */
-  int raised = 0, any = 0;
-  for (int t = 0; t < bt->nthreads; t++) {
-    struct dg_dsmc_thread *th = &d->thr[t];
-    d->st.collisions += th->st.collisions;
-    d->st.overshoots += th->st.overshoots;
-    d->acc_kick += th->st.collisions;
-    memset(&th->st, 0, sizeof th->st);
-    any |= th->raised;
-  }
-  if (any)
-    for (int j = 0; j < d->K; j++) {
-      float seen = 0;
-      for (int t = 0; t < bt->nthreads; t++) {
-        struct dg_dsmc_thread *th = &d->thr[t];
-        if (th->vseen[j] > seen) seen = th->vseen[j];
-        th->vseen[j] = 0;
-      }
-      if (seen > d->vmax[j]) {
-        d->vmax[j] = seen * RAISE_MARGIN;
-        d->st.raises++;
-        raised = 1;
-      }
-    }
-  for (int t = 0; t < bt->nthreads; t++) d->thr[t].raised = 0;
-  if (bt->nthreads > 1) rebalance(d, bt->nthreads);
-  d->st.candidates += bt->B;
-  d->ncand += bt->B;
-  d->t = bt->t0 + (double)bt->B * bt->invR;
-  bt->kick = d->thermostat != DG_THERMO_EXACT && !d->opt.no_gas &&
-             d->acc_kick >= (uint64_t)ceil(d->N * d->h);
-  if (bt->kick) {
-    bt->kick_dt = d->t - d->t_kick;
-    bt->kick_step = (uint32_t)d->st.kicks;
-  } else if (raised) {
-    alias_build(d);
-  }
-}
-
-/* After a paper/gaussian step: the exact bounds it measured, a new table. */
-static void kick_done(struct dg_dsmc *d) {
-  chunk_vmax(d, d->vmax, 1.0f);
-  d->st.kicks++;
-  d->t_kick = d->t;
-  d->acc_kick = 0;
-  alias_build(d);
+  d->st.mixes = mixes;
 }
 
 /* The threads' collision counts into the run's. */
@@ -850,48 +931,30 @@ static void merge_counts(struct dg_dsmc *d) {
   }
 }
 
+int dg_dsmc_rebuild(struct dg_dsmc *d) {
+  for (int p = 0; p < d->P; p++) part_table(d, p, &d->thr[0]);
+  stats_sum(d);
+  return DG_OK;
+}
+
 int dg_dsmc_advance(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop) {
   if (!isfinite(t_end)) return dg_error_set(DG_EINPUT, "dsmc: end time %g is not finite", t_end);
-  struct dg_rng rng = rng_of(d);
-  struct batch bt = {0};
-  bt.nthreads = d->threads;
-  if (bt.nthreads == 1) {
-    struct dg_dsmc_thread *th = &d->thr[0];
-    for (;;) {
-      plan(d, t_end, stop, &bt);
-      if (bt.done) break;
-      phase_draw(d, th, &rng, 0);
-      phase_run(d, th, 0, &bt);
-      finish(d, &bt);
-      if (bt.kick) {
-        kick_pass(d, bt.kick_dt, bt.kick_step);
-        kick_done(d);
-      }
+  while (d->t < t_end && !(stop && *stop)) {
+    double ts = d->t + d->dt_mix / SLICES;
+    if (ts > d->t_mix) ts = d->t_mix;
+    if (ts > t_end) ts = t_end;
+    if (d->thermostat == DG_THERMO_EXACT && (ts - d->t_base) * d->inv_tick > 4294967000.0)
+      dg_dsmc_sync(d);
+    if (d->threads == 1) {
+      for (int p = 0; p < d->P; p++) part_run(d, p, &d->thr[0], ts);
+    } else {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(d->threads)
+      for (int p = 0; p < d->P; p++) part_run(d, p, &d->thr[omp_get_thread_num()], ts);
     }
-    merge_counts(d);
-    return DG_OK;
+    d->t = ts;
+    if (d->t >= d->t_mix) epoch_start(d, 1);
   }
-#pragma omp parallel num_threads(bt.nthreads)
-  {
-    int tid = omp_get_thread_num();
-    struct dg_dsmc_thread *th = &d->thr[tid];
-    for (;;) {
-#pragma omp single
-      plan(d, t_end, stop, &bt);
-      if (bt.done) break;
-      phase_draw(d, th, &rng, 1);
-#pragma omp barrier
-      phase_run(d, th, tid, &bt);
-#pragma omp barrier
-#pragma omp single
-      finish(d, &bt);
-      if (bt.kick) {
-        kick_pass(d, bt.kick_dt, bt.kick_step); /* work-shared; ends with a barrier */
-#pragma omp single
-        kick_done(d);
-      }
-    }
-  }
+  stats_sum(d);
   merge_counts(d);
   return DG_OK;
 }

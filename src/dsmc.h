@@ -10,18 +10,29 @@
  * the noise of NOTES.md 1.6), either exactly (thermostat exact) or in steps of Delta t = the
  * time of N h collisions (paper: Eq. vthch as printed; gaussian: three normals).
  *
- * How it is sampled (the README has the full argument). Uniformisation ("thinning"):
- * candidates arrive at the constant rate R = sum_{i<=k} Npairs_ik pi sigma_ik^2
- * (vmax_i + vmax_k) / V, each advancing time by 1/R; a candidate picks the species pair with
- * probability proportional to its term (alias table), two distinct grains at random, brings
- * both to the candidate's time (exact thermostat), and is accepted with probability
- * |g| / (vmax_i + vmax_k); an accepted one draws e from the kernel |g.e| (sampled
- * directly, so no second rejection on e) and collides. The paper's variant (e uniform,
- * acceptance |g.e| / (vmax_i + vmax_k), twice the candidates) is kernel = DG_KERNEL_PAPER. The
- * speed bounds vmax_k are the largest speeds seen; a speed above them raises them (counted).
+ * How it is sampled (the README has the full argument).
+ *  - Speed classes. The grains of a species are kept sorted into DG_DSMC_LEVELS speed
+ *    classes with bounds U_0 < U_1 < ... (multiples of the species' thermal speed, the top
+ *    one above its fastest grain); class c holds the grains with |v| + mu <= U_c, mu a
+ *    margin for the thermostat's drift between two touches of a grain. A grain's class is
+ *    implied by its position, so this costs no memory. A pair (a, b) is proposed at the rate
+ *    pi sigma_ik^2 (U_a + U_b) / V (thinning, "uniformisation") and accepted with probability
+ *    |g| / (U_a + U_b); an accepted one draws e from the kernel |g.e| directly. The proposal
+ *    is a sum of products: carrier a with weight U_a (written U_a = sum over the classes
+ *    c <= class(a) of U_c - U_{c-1}, so a level is a contiguous suffix of the species'
+ *    grains), partner b uniform. The paper's variant (e uniform, acceptance |g.e| / (U_a +
+ *    U_b), twice the candidates) is kernel = DG_KERNEL_PAPER. A grain faster than the top
+ *    bound raises it (counted); a candidate whose acceptance ratio exceeds 1 is counted
+ *    (overshoots: the only approximation, and the run reports how often).
+ *  - Partitions. The grains of every species are split into P sub-systems of volume V/P
+ *    (P a power of two set by N alone: 1 below 2^18 grains, up to 64). Between two epochs
+ *    the sub-systems run independently, one thread each at a time; at every epoch boundary
+ *    (about one collision per grain) pairs of sub-systems exchange a random half of their
+ *    grains (a hypercube pattern), so that they form one well-mixed system. Results depend
+ *    on the seed and P, never on the thread count.
  *
  * Storage: 16 bytes a grain (float velocity, uint32 time stamp), grains sorted by species,
- * so the species of a grain is implied by its index. */
+ * partition and class. */
 #ifndef DG_DSMC_H
 #define DG_DSMC_H
 #include <signal.h>
@@ -29,6 +40,8 @@
 
 #include "dustgas.h"
 #include "rng.h"
+
+#define DG_DSMC_LEVELS 8   /* speed classes per species */
 
 /* One grain: velocity and, for the exact thermostat, the time it was last brought up to
  * date, in ticks of dg_dsmc.tick since dg_dsmc.t_base. */
@@ -45,25 +58,38 @@ struct dg_dsmc_opts {
   int no_gas;         /* 1: no thermostat (homogeneous cooling) */
   int kernel;         /* DG_KERNEL_SAMPLED (default) or DG_KERNEL_PAPER */
   int pair_counts;    /* 1: count collisions by species pair (K^2 counters a thread) */
-  int batch;          /* candidates per batch, all threads together (0: N/64 within 512 ..
-                         16384); part of the algorithm (bounds are frozen within a batch),
-                         not of the threading */
+  int partitions;     /* sub-systems, a power of two (0: from N, as above) */
+  float margin;       /* thermostat margin mu in units of its drift over a collision time
+                         (0: the default, 2; negative: no margin) */
 };
 
 /* Counters of a run (cumulative, restored by a restart). */
 struct dg_dsmc_stats {
   uint64_t candidates;   /* candidate pairs drawn */
   uint64_t collisions;   /* accepted collisions */
-  uint64_t raises;       /* grains found faster than their species' bound (bound raised) */
+  uint64_t nulls;        /* candidates on an empty slot of a table (rejected at once) */
+  uint64_t raises;       /* grains found faster than their species' top bound (raised) */
   uint64_t overshoots;   /* candidates whose acceptance ratio exceeded 1 (a biased step) */
-  uint64_t deferred;     /* candidates replayed serially because two threads shared a grain */
-  uint64_t kicks;        /* paper/gaussian thermostat steps */
-  uint64_t rebuilds;     /* alias-table rebuilds after the bounds changed */
+  uint64_t kicks;        /* paper/gaussian thermostat steps (all sub-systems) */
+  uint64_t rebuilds;     /* pair-table rebuilds (bound raised or a class outgrew its slot) */
+  uint64_t mixes;        /* exchanges between sub-systems */
 };
 
-struct dg_alias_entry {  /* one species pair i <= k of the alias table */
-  uint32_t thresh;       /* keep this pair when the second word is below thresh */
-  uint32_t self, alias;  /* pair codes i << 16 | k, species indices 0..K-1 */
+struct dg_alias_entry {  /* one entry of an alias table */
+  uint32_t thresh;       /* keep this entry when the second word is below thresh */
+  uint32_t self, alias;  /* codes */
+};
+
+/* One sub-system: its clock and counters (the arrays are in struct dg_dsmc). */
+struct dg_dsmc_part {
+  double t0;             /* time of candidate n0; candidate m comes at t0 + (m - n0) / R */
+  uint64_t n0, n;        /* that anchor, and the candidates drawn so far */
+  double R;              /* candidate rate */
+  double t_kick;         /* paper/gaussian: time of the last step */
+  uint64_t acc_kick;     /* collisions since */
+  uint64_t kicks;        /* steps done */
+  uint64_t N;            /* grains */
+  struct dg_dsmc_stats st;
 };
 
 struct dg_dsmc_thread;   /* per-thread work space (dsmc.c) */
@@ -88,22 +114,27 @@ struct dg_dsmc {
   int threads;
   struct dg_grain *g;    /* the grains */
 
-  /* the majorant and the pair table */
-  float *vmax;           /* speed bound of each species */
-  struct dg_alias_entry *alias;
-  uint32_t npairs;       /* K (K + 1) / 2 */
-  double R;              /* candidate rate */
+  /* sub-systems: P of them, species j of part p at [lo, hi) = plo/phi[p K + j], its class c
+   * from pb[(p K + j) L + c] (pb[.. 0] = lo) to the next class's start (or hi) */
+  int P;
+  struct dg_dsmc_part *part;
+  uint32_t *plo, *phi;
+  uint32_t *pb, *pcap;   /* class starts; slots of each level (suffix) in the table */
+  float *pU;             /* class bounds */
+  float *mu;             /* thermostat margin of each species */
+  struct dg_alias_entry *ptop; /* per part: K L entries (species, level) */
+  struct dg_alias_entry *partner; /* K x K: partner species given the carrier's */
+  uint32_t *capP;        /* partner slots of species k: the most grains of k in a part */
+  double *S;             /* sum_k c pi sigma_ik^2 capP_k / (V/P), c = 2 for the paper kernel */
 
   /* time */
   double t;              /* simulated time */
   double t_base, tick;   /* grain time stamps: t = t_base + tick * stamp */
   double inv_tick;       /* 1 / tick */
-  uint64_t ncand;        /* candidates drawn so far = index of the next candidate */
   uint64_t nsync;        /* full synchronisations done (exact thermostat) */
-  double t_kick;         /* paper/gaussian: time of the last thermostat step */
-  uint64_t acc_kick;     /* collisions since then */
+  double t_mix, dt_mix;  /* next epoch boundary, epoch length */
 
-  struct dg_dsmc_stats st;
+  struct dg_dsmc_stats st; /* sum over the parts (after dg_dsmc_advance) */
   uint64_t *coll_species;/* collisions each species took part in (a grain's count) */
   uint64_t *coll_pairs;  /* K x K, i <= k, when opt.pair_counts */
   struct dg_dsmc_thread *thr;
@@ -123,23 +154,24 @@ int dg_dsmc_create(struct dg_dsmc **d, const struct dg_mixture *mx,
                    const struct dg_dsmc_params *p, const struct dg_dsmc_opts *o);
 void dg_dsmc_free(struct dg_dsmc *d);
 
-/* Run until simulated time t_end (the last candidate is the one that first reaches it).
- * Stops early, between batches, when *stop becomes nonzero (stop may be NULL); returns DG_OK
- * either way (check d->t). */
+/* Run until simulated time t_end: every sub-system runs its candidates up to t_end, then
+ * d->t = t_end. Work goes in slices of an eighth of an epoch; stops early, at the end of a
+ * slice, when *stop becomes nonzero (stop may be NULL); returns DG_OK either way (check
+ * d->t). */
 int dg_dsmc_advance(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop);
 
 /* Per-species moments at the current time: T[j] = m <v^2>/3 and the Sonine coefficient
  * a2[j] = (3/5) <v^4>/<v^2>^2 - 1 (either may be NULL). For the exact thermostat a grain last
  * updated at t0 < t contributes the conditional expectations E[v^2(t)], E[v^4(t)] given
- * v(t0), which are unbiased and need no random numbers (the README has the formulas). The
- * species bounds vmax are also tightened to the largest stored speeds. Deterministic: the
- * sums run over fixed chunks, whatever the thread count. */
+ * v(t0), which are unbiased and need no random numbers (the README has the formulas).
+ * Read-only, and deterministic: the sums run over fixed chunks, whatever the thread count. */
 void dg_dsmc_measure(struct dg_dsmc *d, double *T, double *a2);
 
 /* Bring every grain to the current time (exact thermostat) and restart the time stamps. */
 void dg_dsmc_sync(struct dg_dsmc *d);
 
-/* Rebuild the pair table and the candidate rate from the bounds vmax (after a restart). */
+
+/* The pair tables and candidate rates from the stored slots and bounds (after a restart). */
 int dg_dsmc_rebuild(struct dg_dsmc *d);
 
 /* Memory held, and bytes per grain of it (grain store + everything else divided by N). */
@@ -150,7 +182,7 @@ double dg_dsmc_bytes(const struct dg_dsmc *d);
 void dg_dsmc_collide(float va[3], float vb[3], double ma, double mb, const float e[3],
                      double eps);
 
-/* Checkpoint: the whole state (grains, counters, time, bounds) and `nextra` doubles of the
+/* Checkpoint: the whole state (grains, sub-systems, counters, time, bounds) and `nextra` doubles of the
  * caller's (its accumulated samples), written atomically. Reading checks that the file was
  * written for the same system (K, N, seed, thermostat) and returns the caller's doubles in a
  * malloc'd array. */

@@ -6,21 +6,43 @@
 
 #include "dsmc.h"
 
-#define MAGIC "DGDSMC01"
+#define MAGIC "DGDSMC02"
 
 struct header {
   char magic[8];
-  uint64_t K, N, seed, thermostat, kernel, pair_counts, grain_size;
-  double t, t_base, tick, t_kick;
-  uint64_t ncand, nsync, acc_kick;
-  struct dg_dsmc_stats st;
+  uint64_t K, N, seed, thermostat, kernel, pair_counts, grain_size, P, levels;
+  double t, t_base, tick, t_mix, dt_mix;
+  uint64_t nsync, mixes;
   uint64_t nextra;
+};
+
+/* The arrays of the state after the header, in this order (n elements of size each). */
+#define STATE_ARRAYS(d, KL)                                                                 \
+  {{d->part, sizeof *d->part, (size_t)d->P},                                                \
+   {d->pb, 4, (size_t)d->P * KL},                                                           \
+   {d->pcap, 4, (size_t)d->P * KL},                                                         \
+   {d->pU, 4, (size_t)d->P * KL},                                                           \
+   {d->mu, 4, (size_t)d->K},                                                                \
+   {d->coll_species, 8, (size_t)d->K},                                                      \
+   {d->coll_pairs, 8, d->coll_pairs ? (size_t)d->K * d->K : 0},                              \
+   {d->g, sizeof *d->g, d->N}}
+struct span {
+  void *p;
+  size_t size, n;
 };
 
 static int wr(FILE *f, const void *p, size_t size, size_t n) {
   return fwrite(p, size, n, f) == n ? 0 : 1;
 }
 static int rd(FILE *f, void *p, size_t size, size_t n) { return fread(p, size, n, f) == n ? 0 : 1; }
+
+/* The fields that say which system a checkpoint is of. */
+static void header_fill(struct header *h, const struct dg_dsmc *d) {
+  memcpy(h->magic, MAGIC, 8);
+  h->K = (uint64_t)d->K, h->N = d->N, h->seed = d->seed, h->thermostat = (uint64_t)d->thermostat;
+  h->kernel = (uint64_t)d->opt.kernel, h->pair_counts = d->coll_pairs != NULL;
+  h->grain_size = sizeof *d->g, h->P = (uint64_t)d->P, h->levels = DG_DSMC_LEVELS;
+}
 
 int dg_dsmc_checkpoint_write(const struct dg_dsmc *d, const char *path, const double *extra,
                              uint64_t nextra) {
@@ -29,17 +51,16 @@ int dg_dsmc_checkpoint_write(const struct dg_dsmc *d, const char *path, const do
   if (st) return st;
   struct header h;
   memset(&h, 0, sizeof h);
-  memcpy(h.magic, MAGIC, 8);
-  h.K = (uint64_t)d->K, h.N = d->N, h.seed = d->seed, h.thermostat = (uint64_t)d->thermostat;
-  h.kernel = (uint64_t)d->opt.kernel, h.pair_counts = d->coll_pairs != NULL;
-  h.grain_size = sizeof *d->g;
-  h.t = d->t, h.t_base = d->t_base, h.tick = d->tick, h.t_kick = d->t_kick;
-  h.ncand = d->ncand, h.nsync = d->nsync, h.acc_kick = d->acc_kick;
-  h.st = d->st, h.nextra = nextra;
-  int e = wr(a.f, &h, sizeof h, 1) || wr(a.f, d->vmax, sizeof *d->vmax, (size_t)d->K) ||
-          wr(a.f, d->coll_species, 8, (size_t)d->K) ||
-          (d->coll_pairs && wr(a.f, d->coll_pairs, 8, (size_t)d->K * d->K)) ||
-          wr(a.f, d->g, sizeof *d->g, d->N) || (nextra && wr(a.f, extra, 8, nextra));
+  header_fill(&h, d);
+  h.t = d->t, h.t_base = d->t_base, h.tick = d->tick, h.t_mix = d->t_mix, h.dt_mix = d->dt_mix;
+  h.nsync = d->nsync, h.mixes = d->st.mixes;
+  h.nextra = nextra;
+  size_t KL = (size_t)d->K * DG_DSMC_LEVELS;
+  const struct span sp[] = STATE_ARRAYS(d, KL);
+  int e = wr(a.f, &h, sizeof h, 1);
+  for (size_t i = 0; i < sizeof sp / sizeof *sp && !e; i++)
+    e = sp[i].n && wr(a.f, sp[i].p, sp[i].size, sp[i].n);
+  e = e || (nextra && wr(a.f, extra, 8, nextra));
   if (e || fflush(a.f)) {
     dg_atomic_abort(&a);
     return dg_error_set(DG_EFAIL, "dsmc: writing checkpoint %s failed", path);
@@ -57,9 +78,12 @@ int dg_dsmc_checkpoint_read(struct dg_dsmc *d, const char *path, double **extra,
     fclose(f);
     return dg_error_set(DG_EINPUT, "dsmc: %s is not a dustgas DSMC checkpoint", path);
   }
-  if (h.K != (uint64_t)d->K || h.N != d->N || h.seed != d->seed ||
-      h.thermostat != (uint64_t)d->thermostat || h.kernel != (uint64_t)d->opt.kernel ||
-      h.pair_counts != (d->coll_pairs != NULL) || h.grain_size != sizeof *d->g) {
+  struct header want;
+  memset(&want, 0, sizeof want);
+  header_fill(&want, d);
+  if (h.K != want.K || h.N != want.N || h.seed != want.seed || h.thermostat != want.thermostat ||
+      h.kernel != want.kernel || h.pair_counts != want.pair_counts ||
+      h.grain_size != want.grain_size || h.P != want.P || h.levels != want.levels) {
     fclose(f);
     return dg_error_set(DG_EINPUT,
                         "dsmc: checkpoint %s is of another system (K %llu N %llu seed %llu; "
@@ -68,22 +92,22 @@ int dg_dsmc_checkpoint_read(struct dg_dsmc *d, const char *path, double **extra,
                         (unsigned long long)h.seed, d->K, (unsigned long long)d->N, d->seed);
   }
   double *x = h.nextra ? malloc(h.nextra * 8) : NULL;
-  int e = (h.nextra && !x) || rd(f, d->vmax, sizeof *d->vmax, (size_t)d->K) ||
-          rd(f, d->coll_species, 8, (size_t)d->K) ||
-          (d->coll_pairs && rd(f, d->coll_pairs, 8, (size_t)d->K * d->K)) ||
-          rd(f, d->g, sizeof *d->g, d->N) || (h.nextra && rd(f, x, 8, h.nextra));
+  size_t KL = (size_t)d->K * DG_DSMC_LEVELS;
+  const struct span sp[] = STATE_ARRAYS(d, KL);
+  int e = h.nextra && !x;
+  for (size_t i = 0; i < sizeof sp / sizeof *sp && !e; i++)
+    e = sp[i].n && rd(f, sp[i].p, sp[i].size, sp[i].n);
+  e = e || (h.nextra && rd(f, x, 8, h.nextra));
   fclose(f);
   if (e) {
     free(x);
     return dg_error_set(DG_EINPUT, "dsmc: checkpoint %s is truncated", path);
   }
-  d->t = h.t, d->t_base = h.t_base, d->tick = h.tick, d->t_kick = h.t_kick;
+  d->t = h.t, d->t_base = h.t_base, d->tick = h.tick, d->t_mix = h.t_mix, d->dt_mix = h.dt_mix;
   d->inv_tick = 1 / d->tick;
   for (int j = 0; j < d->K; j++) d->gtick[j] = (float)(d->gamma[j] * d->tick);
-  d->ncand = h.ncand, d->nsync = h.nsync, d->acc_kick = h.acc_kick, d->st = h.st;
-  uint64_t rebuilds = d->st.rebuilds;
+  d->nsync = h.nsync, d->st.mixes = h.mixes;
   int st = dg_dsmc_rebuild(d);
-  d->st.rebuilds = rebuilds;
   if (st) {
     free(x);
     return st;

@@ -18,7 +18,8 @@ enum {
   DG_RNG_INIT = 2,   /* initial Maxwellian velocity of grain g */
   DG_RNG_KICK = 3,   /* paper/gaussian thermostat step s, grain g */
   DG_RNG_SYNC = 4,   /* exact thermostat: bringing grain g to a common time, sync number s */
-  DG_RNG_TEST = 5    /* tests and benchmarks */
+  DG_RNG_TEST = 5,   /* tests and benchmarks */
+  DG_RNG_MIX = 6     /* DSMC exchange between sub-systems: mix number, species, pair */
 };
 
 struct dg_rng { philox4x32_key_t key; };

@@ -126,6 +126,7 @@ static void test_thermostat(int thermo, const char *name) {
   struct sys y;
   struct dg_dsmc_opts o = {0};
   o.no_collisions = 1;
+  o.partitions = 1; /* one sub-system: one time of the last paper/gaussian step */
   char th[64];
   snprintf(th, sizeof th, "dsmc.thermostat=%s", name);
   if (sys_make(&y, &o, LONG ? "dsmc.N1=1e6" : "dsmc.N1=1e5", "dsmc.T0=2.385",
@@ -140,7 +141,7 @@ static void test_thermostat(int thermo, const char *name) {
     dg_dsmc_advance(d, times[it], NULL);
     dg_dsmc_measure(d, T, NULL);
     /* paper/gaussian: the state is that of the last step */
-    double te = d->thermostat == DG_THERMO_EXACT ? d->t : d->t_kick;
+    double te = d->thermostat == DG_THERMO_EXACT ? d->t : d->part[0].t_kick;
     for (int j = 0; j < 3; j++) {
       double want = d->T_g + (2.385 - d->T_g) * exp(-2 * d->gamma[j] * te);
       /* a grain's m v^2/3 has variance 2 T^2/3 for a Gaussian; the paper kick is not one, its
@@ -217,6 +218,7 @@ static void test_haff(void) {
 
 /* ---- driven mixture: steady state ------------------------------------------------- */
 struct steady { double T[16], err[16], a2[16], a2err[16]; };
+static int steady_parts; /* sub-systems of run_steady (0: from N) */
 static int run_steady(struct steady *out, const char *thermo, const char *h, const char *eps,
                       const char *N1, double t_end, double transient, int ns, uint64_t *kicks) {
   struct sys y;
@@ -225,7 +227,9 @@ static int run_steady(struct steady *out, const char *thermo, const char *h, con
   snprintf(hh, sizeof hh, "dsmc.h=%s", h);
   snprintf(ee, sizeof ee, "collisions.epsilon=%s", eps);
   snprintf(te, sizeof te, "dsmc.t_end=%g", t_end);
-  if (sys_make(&y, NULL, N1, th, hh, ee, te, NULL)) return 1;
+  struct dg_dsmc_opts o = {0};
+  o.partitions = steady_parts;
+  if (sys_make(&y, &o, N1, th, hh, ee, te, NULL)) return 1;
   struct dg_dsmc *d = y.d;
   int K = d->K < 16 ? d->K : 16;
   double *T = malloc(sizeof(double) * ns * d->K), *A = malloc(sizeof(double) * ns * d->K);
@@ -356,6 +360,20 @@ static void test_fig1(void) {
   CHECK(fabs(z) > 3, "paper thermostat h = 10 is biased (T_1)",
         "exact %.5f paper %.5f: %.1f se (%llu steps)", s.T[0], p10.T[0], z,
         (unsigned long long)kicks);
+  /* eight sub-systems of 3e4 grains exchanging grains each epoch: the same steady state as
+   * one system of 2.4e5 (the sub-system scheme keeps one well-mixed system) */
+  struct steady s8;
+  steady_parts = 8;
+  int bad8 = run_steady(&s8, "exact", "0.1", "0.7", N1, te, tr, 40, NULL);
+  steady_parts = 0;
+  if (bad8) return;
+  double w8 = 0;
+  for (int j = 0; j < 5; j++) {
+    double z8 = (s8.T[j] - s.T[j]) / hypot(s8.err[j], s.err[j]);
+    if (fabs(z8) > fabs(w8)) w8 = z8;
+  }
+  CHECK(fabs(w8) < 3, "8 sub-systems = 1 system (T_1..T_5, Fig. 1 scene)",
+        "worst %.2f se; T_1 %.5f vs %.5f", w8, s8.T[0], s.T[0]);
   CHECK(x10.T[0] == s.T[0] && x10.T[9] == s.T[9], "exact thermostat does not depend on h",
         "T_1 %.9g vs %.9g", x10.T[0], s.T[0]);
 }
@@ -370,35 +388,34 @@ static uint64_t grains_hash(const struct dg_dsmc *d) {
 
 static void test_repro(void) {
   struct sys a, b, c;
-  /* N above the serial threshold, so two threads really run in parallel; T0 below T_g, so
-   * the gas heats the grains and the speed bounds are raised often (by both threads) */
-  if (sys_make(&a, NULL, "dsmc.N1=3e5", "dsmc.threads=1", "dsmc.t_end=0.2", "dsmc.T0=0.2", NULL))
+  /* N large enough for two sub-systems, so two threads really run in parallel; T0 below
+   * T_g, so the gas heats the grains and the top bounds are raised often */
+  if (sys_make(&a, NULL, "dsmc.N1=3e5", "dsmc.threads=1", "dsmc.t_end=0.6", "dsmc.T0=0.2", NULL))
     return;
-  if (sys_make(&b, NULL, "dsmc.N1=3e5", "dsmc.threads=2", "dsmc.t_end=0.2", "dsmc.T0=0.2", NULL))
+  if (sys_make(&b, NULL, "dsmc.N1=3e5", "dsmc.threads=2", "dsmc.t_end=0.6", "dsmc.T0=0.2", NULL))
     return;
-  dg_dsmc_advance(a.d, 0.1, NULL);
-  dg_dsmc_advance(a.d, 0.2, NULL);
-  dg_dsmc_advance(b.d, 0.1, NULL);
+  dg_dsmc_advance(a.d, 0.3, NULL);
+  dg_dsmc_advance(a.d, 0.6, NULL);
+  dg_dsmc_advance(b.d, 0.3, NULL);
   const char *ck = "/tmp/test_dsmc.ckpt";
   double extra[3] = {2.385, 1, 2};
   int st = dg_dsmc_checkpoint_write(b.d, ck, extra, 3);
-  uint64_t defer = b.d->st.deferred;
   sys_free(&b);
   double *x = NULL;
   uint64_t nx = 0;
-  if (sys_make(&c, NULL, "dsmc.N1=3e5", "dsmc.threads=2", "dsmc.t_end=0.2", "dsmc.T0=0.2", NULL))
+  if (sys_make(&c, NULL, "dsmc.N1=3e5", "dsmc.threads=2", "dsmc.t_end=0.6", "dsmc.T0=0.2", NULL))
     return;
   if (!st) st = dg_dsmc_checkpoint_read(c.d, ck, &x, &nx);
   remove(ck);
-  dg_dsmc_advance(c.d, 0.2, NULL);
+  dg_dsmc_advance(c.d, 0.6, NULL);
   CHECK(!st && nx == 3 && x[0] == 2.385, "checkpoint round trip", "status %d, %llu extras", st,
         (unsigned long long)nx);
   CHECK(grains_hash(a.d) == grains_hash(c.d) && a.d->st.collisions == c.d->st.collisions &&
-            a.d->t == c.d->t,
+            a.d->t == c.d->t && a.d->P == 2 && a.d->st.mixes >= 2,
         "1 thread = 2 threads with a restart in between (bit for bit)",
-        "collisions %llu vs %llu, %llu deferred, %llu bound raises",
-        (unsigned long long)a.d->st.collisions, (unsigned long long)c.d->st.collisions,
-        (unsigned long long)defer, (unsigned long long)a.d->st.raises);
+        "collisions %llu vs %llu, %d sub-systems, %llu exchanges, %llu bound raises",
+        (unsigned long long)a.d->st.collisions, (unsigned long long)c.d->st.collisions, a.d->P,
+        (unsigned long long)a.d->st.mixes, (unsigned long long)a.d->st.raises);
   free(x);
   sys_free(&a);
   sys_free(&c);
