@@ -42,7 +42,7 @@
 #define PREFETCH 16             /* candidates ahead whose grains are prefetched */
 #endif
 #define PART_GRAINS 131072u     /* a sub-system holds at least this many grains ... */
-#define PART_MAX 64             /* ... and there are at most this many */
+#define PART_MAX 1024           /* ... and there are at most this many */
 #define RAISE_MARGIN 1.02f      /* a raised top bound sits this much above the speed seen */
 #define SLICES 8                /* slices of an epoch (the times a run can be stopped) */
 #define MARGIN 2.0              /* the thermostat margin in units of the drift over 1/nu */
@@ -535,7 +535,7 @@ static void mix_pass(struct dg_dsmc *d) {
     if (nb < n) n = nb;
     for (uint32_t x0 = 0; x0 < n; x0 += 128) {
       uint32_t w[4];
-      dg_rng_block(&rng, (uint64_t)j << 40 | (uint64_t)p << 32 | x0 >> 7, sub, DG_RNG_MIX, w);
+      dg_rng_block(&rng, (uint64_t)j << 42 | (uint64_t)p << 32 | x0 >> 7, sub, DG_RNG_MIX, w);
       for (uint32_t x = x0; x < n && x < x0 + 128; x++)
         if (w[(x >> 5) & 3] >> (x & 31) & 1) grain_swap(d->g, d->plo[a] + x, d->plo[b] + x);
     }

@@ -25,7 +25,7 @@
  *    bound raises it (counted); a candidate whose acceptance ratio exceeds 1 is counted
  *    (overshoots: the only approximation, and the run reports how often).
  *  - Partitions. The grains of every species are split into P sub-systems of volume V/P
- *    (P a power of two set by N alone: 1 below 2^18 grains, up to 64). Between two epochs
+ *    (P a power of two set by N alone: 1 below 2^18 grains, up to 1024). Between two epochs
  *    the sub-systems run independently, one thread each at a time; at every epoch boundary
  *    (about one collision per grain) pairs of sub-systems exchange a random half of their
  *    grains (a hypercube pattern), so that they form one well-mixed system. Results depend
