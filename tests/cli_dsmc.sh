@@ -22,7 +22,7 @@ if [ $rc -eq 0 ] && [ "$hdr" = "$(printf 'k\tN_k\tT_k\tT_k_err\tT_k_over_T_g\ta2
 else fail "dsmc table" "rc=$rc header '$hdr' rows $rows $(cat "$dir/a.err")"; fi
 missing=""
 for s in collisions candidates wall_s collisions_per_s bytes_per_particle seed acceptance \
-         bound_raises overshoots; do
+         bound_raises overshoots subsystems exchanges; do
   grep -q "^# $s = " "$dir/a.tsv" || missing="$missing $s"
 done
 [ -z "$missing" ] && pass "dsmc scalars present" || fail "dsmc scalars" "missing$missing"

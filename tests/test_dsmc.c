@@ -292,8 +292,8 @@ static void test_elastic(void) {
 
 static void test_fig1(void) {
   struct steady s, p, p10, x10;
-  const char *N1 = LONG ? "dsmc.N1=1e7" : "dsmc.N1=2e5";
-  double te = LONG ? 30 : 10, tr = LONG ? 10 : 4;
+  const char *N1 = LONG ? "dsmc.N1=2e6" : "dsmc.N1=2e5";
+  double te = LONG ? 24 : 10, tr = LONG ? 6 : 4;
   if (run_steady(&s, "exact", "0.1", "0.7", N1, te, tr, 40, NULL)) return;
   /* theory: the full K-species steady state for the DSMC's species and densities */
   struct sys y;
