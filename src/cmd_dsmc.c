@@ -170,6 +170,7 @@ static int print_results(const struct dg_scene *s, const struct dg_mixture *mx,
   dg_tsv_scalar(f, "overshoot_fraction",
                 d->st.candidates ? (double)d->st.overshoots / d->st.candidates : 0);
   dg_tsv_scalar(f, "thermostat_steps", (double)d->st.kicks);
+  dg_tsv_scalar(f, "nulls", (double)d->st.nulls);
   dg_tsv_scalar(f, "subsystems", d->P);
   dg_tsv_scalar(f, "exchanges", (double)d->st.mixes);
   double devmax = 0;
