@@ -546,7 +546,8 @@ static void mix_pass(struct dg_dsmc *d) {
 /* The start of an epoch (swap: after an exchange): from the stored velocities, each
  * species' thermal speed s and largest speed; the thermostat margins; the class bounds
  * s QB + mu (top: above the largest speed); every range sorted; new tables; the epoch's
- * length (about one collision per grain, from the Maxwellian collision frequencies). */
+ * length (about one collision per grain, from the Maxwellian collision frequencies, and at
+ * most 1/(8 gamma)). */
 static void epoch_start(struct dg_dsmc *d, int swap) {
   int K = d->K;
   if (swap && d->P > 1) mix_pass(d);
@@ -589,7 +590,13 @@ static void epoch_start(struct dg_dsmc *d, int swap) {
       mu = c_mu * sqrt(d->T_g / d->m[j] * -expm1(-2 * d->gamma[j] / nu));
     d->mu[j] = (float)mu;
   }
+  /* at most an eighth of the fastest thermostat relaxation time 1/gamma: a mixture far from
+   * the gas temperature changes its speeds on that time, and the bounds must follow */
+  double gmax = 0;
+  for (int j = 0; j < K; j++)
+    if (d->gamma[j] > gmax) gmax = d->gamma[j];
   d->dt_mix = rate > 0 ? (double)d->N / rate : 1;
+  if (gmax > 0 && d->dt_mix > 0.125 / gmax) d->dt_mix = 0.125 / gmax;
   d->t_mix = d->t + d->dt_mix;
   for (int p = 0; p < d->P; p++)
     for (int j = 0; j < K; j++) {
