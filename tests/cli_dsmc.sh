@@ -50,10 +50,10 @@ run dsmc.seed=2 > "$dir/c.tsv" 2>/dev/null
 
 # SIGINT, checkpoint, resume: the same table as the uninterrupted run
 if [ -z "$DG_QUICK" ]; then
-  long() { OPENBLAS_NUM_THREADS=1 "$bin" dsmc "$scene" dsmc.N1=3e5 dsmc.t_end=6 dsmc.transient=1 \
+  long() { OPENBLAS_NUM_THREADS=1 "$bin" dsmc "$scene" dsmc.N1=3e5 dsmc.t_end=20 dsmc.transient=2 \
              dsmc.samples=11 output.species=1-5 "$@"; }
   long > "$dir/u.tsv" 2>/dev/null
-  OPENBLAS_NUM_THREADS=1 "$bin" dsmc "$scene" dsmc.N1=3e5 dsmc.t_end=6 dsmc.transient=1 \
+  OPENBLAS_NUM_THREADS=1 "$bin" dsmc "$scene" dsmc.N1=3e5 dsmc.t_end=20 dsmc.transient=2 \
     dsmc.samples=11 output.species=1-5 --checkpoint "$dir/ck" > /dev/null 2>"$dir/i.err" &
   pid=$!
   sleep 1.5
