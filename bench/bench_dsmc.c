@@ -43,7 +43,7 @@ int main(int argc, char **argv) {
              "# thermostat = exact\n# machine_cores = 2 (shared)\n",
           dg_version);
   fprintf(f, "N1\tN\tK\tthreads\tcollisions\tcandidates\twall_s\tcollisions_per_s\t"
-             "candidates_per_s\tacceptance\tbytes_per_grain\tpartitions\tovershoot_fraction\tcpu_s\t"
+             "candidates_per_s\tacceptance\tbytes_per_grain\tsubsystems\tovershoot_fraction\tcpu_s\t"
              "candidates_per_cpu_s\tload_avg\n");
   for (int si = 0; si < nsize; si++) {
     for (int threads = 1; threads <= 2; threads++) {
