@@ -71,7 +71,7 @@ struct dg_dsmc_stats {
   uint64_t raises;       /* grains found faster than their species' top bound (raised) */
   uint64_t overshoots;   /* candidates whose acceptance ratio exceeded 1 (a biased step) */
   uint64_t kicks;        /* paper/gaussian thermostat steps (all sub-systems) */
-  uint64_t rebuilds;     /* pair-table rebuilds (bound raised or a class outgrew its slot) */
+  uint64_t rebuilds;     /* pair-table rebuilds (epoch starts, raised bounds, outgrown levels) */
   uint64_t mixes;        /* exchanges between sub-systems */
 };
 
