@@ -14,7 +14,7 @@ BLASDIR  := /usr/lib/$(shell $(CC) -print-multiarch)/openblas-serial
 PKGLIBS   = $(patsubst -lgslcblas,-L$(BLASDIR) -Wl$(comma)-rpath$(comma)$(BLASDIR) -lopenblas,$(shell pkg-config --libs $(PKGS) 2>/dev/null))
 comma    := ,
 CFLAGS   ?= -O2 -march=x86-64-v2 -g
-CFLAGS   += -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Wpedantic -fopenmp $(SAN) $(PKGCFLAGS)
+CFLAGS   += -std=c11 -fno-math-errno -D_DEFAULT_SOURCE -Wall -Wextra -Wpedantic -fopenmp $(SAN) $(PKGCFLAGS)
 LDLIBS   += $(PKGLIBS) -lm
 LDFLAGS  += -fopenmp $(SAN)
 

@@ -38,9 +38,6 @@
 
 #define L DG_DSMC_LEVELS
 #define CH 256                  /* candidates drawn at a time */
-#ifndef PREFETCH
-#define PREFETCH 16             /* candidates ahead whose grains are prefetched */
-#endif
 #define PART_GRAINS 131072u     /* a sub-system holds at least this many grains ... */
 #define PART_MAX 1024           /* ... and there are at most this many */
 #define RAISE_MARGIN 1.02f      /* a raised top bound sits this much above the speed seen */
@@ -61,6 +58,10 @@ struct dg_dsmc_thread {
   uint32_t *w[16];              /* four blocks of words of each candidate of a draw */
   float *z[6];                  /* their OU normals */
   uint32_t *cx, *cy, *code, *ck;/* the candidates: carrier slot, partner slot, (i, l), k */
+  float *sv[9];                 /* staged: velocities after the thermostat (a, b), then e */
+  uint8_t *sf, *sca, *scb;      /* staged: ST_* flags, the classes of a and b */
+  uint32_t *now;                /* the candidates' times as time stamps (exact thermostat) */
+  uint64_t *dirty;              /* positions written in this draw (hashed; see part_run) */
   uint64_t *coll_species, *coll_pairs;
   double *q;                    /* scratch weights for table builds (K L) */
   uint32_t *sm, *lg;            /* scratch for the alias build */
@@ -83,16 +84,44 @@ static inline void ou_factors(const struct dg_dsmc *d, int j, double dt, float *
   *f = (float)(1 + em);
   *s2 = (float)(d->T_g / d->m[j] * (-em * (2 + em)));
 }
-/* expm1(-y), y >= 0, in float: below 1/2 the Taylor series to y^8 (error y^9/9!, 1e-8
- * relative), summed in Estrin's order (short dependency chains); above it expf (no
- * cancellation there). */
+/* c ? a : b by bits: a float comparison or select in the stage loop can become a branch,
+ * which the vectoriser cannot take. */
+static inline float fsel(int c, float a, float b) {
+  uint32_t m = -(uint32_t)(c != 0), ua, ub;
+  memcpy(&ua, &a, 4);
+  memcpy(&ub, &b, 4);
+  ua = (ua & m) | (ub & ~m);
+  memcpy(&a, &ua, 4);
+  return a;
+}
+/* expm1(-y), y >= 0, in float, without branches (the stage loop is vectorised): below 1/2
+ * the Taylor series to y^8 (error y^9/9!, 1e-8 relative), summed in Estrin's order (short
+ * dependency chains); above it exp(-y) - 1 with exp(x) = 2^n e^r, n = round(x / ln 2),
+ * |r| <= ln 2 / 2, e^r by its Taylor series to r^7 (error 3e-8 relative). */
 static inline float expm1_neg(float y) {
-  if (y >= 0.5f) return expf(-y) - 1;
   float x = -y, x2 = x * x, x4 = x2 * x2;
   float a = 1 + x * (1.f / 2), b = 1.f / 6 + x * (1.f / 24);
   float c = 1.f / 120 + x * (1.f / 720), e = 1.f / 5040 + x * (1.f / 40320);
-  return x * ((a + x2 * b) + x4 * (c + x2 * e));
+  float small = x * ((a + x2 * b) + x4 * (c + x2 * e));
+  /* y capped at 80 (exp(-80) - 1 = -1 in float), as an unsigned minimum of the bits (a
+   * float minimum here would become a branch) */
+  uint32_t yb, cap = 0x42a00000u; /* 80.0f */
+  memcpy(&yb, &y, 4);
+  yb = yb < cap ? yb : cap;
+  float xc;
+  memcpy(&xc, &yb, 4);
+  xc = -xc;
+  int n = (int)(xc * 1.44269504f - 0.5f);
+  float r = (xc - (float)n * 0.693359375f) + (float)n * 2.12194440e-4f, r2 = r * r;
+  float er = (1 + r) + r2 * ((0.5f + r * (1.f / 6)) + r2 * ((1.f / 24 + r * (1.f / 120)) +
+                                                           r2 * (1.f / 720 + r * (1.f / 5040))));
+  uint32_t bits = (uint32_t)(n + 127) << 23;
+  float two_n;
+  memcpy(&two_n, &bits, 4);
+  float big = er * two_n - 1;
+  return fsel(y < 0.5f, small, big);
 }
+
 static inline float speed(const float v[3]) {
   return sqrtf(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
@@ -170,10 +199,12 @@ static inline int class_for(const float *U, float s) {
   for (int l = 0; l < L; l++) c += U[l] < s;
   return c < L ? c : -1;
 }
-/* The class of position x in the range with class starts b (they do not decrease). */
-static inline int class_at(const uint32_t *b, uint32_t x) {
+/* The class of position x in the range whose class starts are pb[o .. o + L - 1] (they do
+ * not decrease); 32-bit indices, for the vectoriser's gathers. */
+static inline int class_at(const uint32_t *pb, uint32_t o, uint32_t x) {
   int c = 0;
-  for (int l = 1; l < L; l++) c += b[l] <= x;
+#pragma GCC unroll 8
+  for (uint32_t l = 1; l < L; l++) c += pb[o + l] <= x;
   return c;
 }
 static inline void grain_swap(struct dg_grain *g, uint32_t x, uint32_t y) {
@@ -240,16 +271,30 @@ static int sort_range(struct dg_dsmc *d, int p, int j) {
   return raised;
 }
 
+#define DIRTY_BITS 65536u
+
+static inline void dirty_mark(uint64_t *dirty, uint32_t x) {
+  x &= DIRTY_BITS - 1;
+  dirty[x >> 6] |= (uint64_t)1 << (x & 63);
+}
+static inline int dirty_test(const uint64_t *dirty, uint32_t x) {
+  x &= DIRTY_BITS - 1;
+  return (int)(dirty[x >> 6] >> (x & 63) & 1);
+}
+
 /* Move the grain at *x (species j of part p) from class c to class e, by swaps with the
  * grains at the class boundaries (which stay in their classes); *y, a position to follow,
- * is updated if the grain there is moved. Returns 1 when a level outgrew its slots. */
-static int move_class(struct dg_dsmc *d, size_t pi, uint32_t *x, int c, int e, uint32_t *y) {
+ * is updated if the grain there is moved; the positions swapped are marked in `dirty`.
+ * Returns 1 when a level outgrew its slots. */
+static int move_class(struct dg_dsmc *d, size_t pi, uint32_t *x, int c, int e, uint32_t *y,
+                      uint64_t *dirty) {
   uint32_t *b = d->pb + pi * L, pos = *x;
   int over = 0;
   while (c < e) { /* up: swap with the last of class c, which then starts class c + 1 */
     uint32_t t = --b[c + 1];
     if (t != pos) {
       grain_swap(d->g, pos, t);
+      dirty_mark(dirty, t);
       if (y && *y == t) *y = pos;
       pos = t;
     }
@@ -260,6 +305,7 @@ static int move_class(struct dg_dsmc *d, size_t pi, uint32_t *x, int c, int e, u
     uint32_t t = b[c]++;
     if (t != pos) {
       grain_swap(d->g, pos, t);
+      dirty_mark(dirty, t);
       if (y && *y == t) *y = pos;
       pos = t;
     }
@@ -351,6 +397,10 @@ static int threads_alloc(struct dg_dsmc *d) {
     for (int c = 0; c < 6; c++) th->z[c] = xcalloc(CH, 4, &fail);
     th->cx = xcalloc(CH, 4, &fail), th->cy = xcalloc(CH, 4, &fail);
     th->code = xcalloc(CH, 4, &fail), th->ck = xcalloc(CH, 4, &fail);
+    for (int c = 0; c < 9; c++) th->sv[c] = xcalloc(CH, 4, &fail);
+    th->sf = xcalloc(CH, 1, &fail), th->sca = xcalloc(CH, 1, &fail), th->scb = xcalloc(CH, 1, &fail);
+    th->dirty = xcalloc(DIRTY_BITS / 64, 8, &fail);
+    th->now = xcalloc(CH, 4, &fail);
     size_t nq = KL > (size_t)d->K ? KL : (size_t)d->K;
     th->q = xcalloc(nq, sizeof(double), &fail);
     th->sm = xcalloc(nq, 4, &fail), th->lg = xcalloc(nq, 4, &fail);
@@ -491,6 +541,8 @@ void dg_dsmc_free(struct dg_dsmc *d) {
       for (int c = 0; c < 16; c++) free(th->w[c]);
       for (int c = 0; c < 6; c++) free(th->z[c]);
       free(th->cx), free(th->cy), free(th->code), free(th->ck);
+      for (int c = 0; c < 9; c++) free(th->sv[c]);
+      free(th->sf), free(th->sca), free(th->scb), free(th->dirty), free(th->now);
       free(th->q), free(th->sm), free(th->lg);
       free(th->coll_species), free(th->coll_pairs);
     }
@@ -616,17 +668,119 @@ static void epoch_start(struct dg_dsmc *d, int swap) {
   for (int p = 0; p < d->P; p++) part_rebuild(d, p, &d->thr[omp_get_thread_num()]);
 }
 
-/* ---- one candidate ------------------------------------------------------------------ */
-/* The exact OU transition of grain G (species j) from its time stamp to `now`, with the
- * noise z[z0 .. z0+2][cx]; v is its velocity, updated in place. */
-static inline void ou_touch(const struct dg_dsmc *d, struct dg_grain *G, int j, uint32_t now,
-                            float *const *z, int z0, int cx, float v[3]) {
-  if (G->tick != now) {
-    float em = expm1_neg(d->gtick[j] * (float)(now - G->tick)), f = 1 + em;
-    float s = sqrtf(d->tgm[j] * (-em * (2 + em)));
-    for (int c = 0; c < 3; c++) v[c] = f * v[c] + s * z[z0 + c][cx];
-    G->tick = now;
+/* ---- candidates ----------------------------------------------------------------------- */
+/* A draw of candidates is handled in two passes. The stage pass computes, for every
+ * candidate from the state at the start of the draw and independently of the others, all
+ * that its outcome needs: the classes of the two grains, their velocities brought up to the
+ * candidate's time by the exact thermostat, acceptance and the direction e. It has no
+ * branches and no calls, so it is vectorised. The commit pass then takes the candidates in
+ * order and applies them (collision, stores, class moves). A candidate whose grains were
+ * written by an earlier candidate of the draw (a touch, a collision or a swap of a class
+ * move; the positions are marked in a hashed bit set, which can only err towards marking
+ * too much) is staged again, alone, from the present state. The arithmetic is the same in
+ * both passes, so the outcome is that of taking the candidates one at a time. */
+enum { ST_REJECT = 0, ST_ACCEPT = 1, ST_NULL = 2, ST_OVER = 4 };
+/* The time of candidate number n (counted from 1) of sub-system P. */
+static inline double cand_time(const struct dg_dsmc_part *P, uint64_t n) {
+  return P->t0 + (double)(n - P->n0) / P->R;
+}
+
+/* What the stage pass reads and writes, taken out of the engine into locals (the
+ * vectoriser needs loop-invariant array bases). */
+struct stage_io {
+  const uint32_t *code, *cx, *cy, *ck, *wu, *wc, *wa; /* candidates; words: u, cos, azimuth */
+  const uint32_t *now;
+  const float *z[6];
+  const uint32_t *pb, *phi;
+  const float *pU, *gtick, *tgm;
+  const struct dg_grain *g;
+  uint32_t pK;                   /* p K: the sub-system's first (part, species) index */
+  float *sv[9];
+  uint8_t *sf, *sca, *scb;
+};
+static struct stage_io stage_io_of(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th) {
+  struct stage_io s = {th->code, th->cx, th->cy, th->ck, th->w[6], th->w[14], th->w[7], th->now,
+                       {th->z[0], th->z[1], th->z[2], th->z[3], th->z[4], th->z[5]},
+                       d->pb, d->phi, d->pU, d->gtick, d->tgm, d->g, (uint32_t)pk_index(d, p, 0),
+                       {th->sv[0], th->sv[1], th->sv[2], th->sv[3], th->sv[4], th->sv[5],
+                        th->sv[6], th->sv[7], th->sv[8]},
+                       th->sf, th->sca, th->scb};
+  return s;
+}
+
+/* Stage candidate c of a draw (see above). A null candidate (empty slot, or the
+ * carrier drawn as its own partner) loads the carrier twice. */
+static inline __attribute__((always_inline)) void stage_one(const struct stage_io s, int c,
+                                                             const int paper, const int exact) {
+  uint32_t code = s.code[c], x = s.cx[c], y = s.cy[c], k = s.ck[c];
+  uint32_t i = code / L, l = code % L;
+  uint32_t pi = s.pK + i, pk = s.pK + k; /* 32 bits (P K L < 2^23): 32-bit gathers */
+  int null = (x < s.pb[pi * L + l]) | (y >= s.phi[pk]) | (x == y);
+  y = null ? x : y;
+  int ca = class_at(s.pb, pi * L, x), cb = class_at(s.pb, pk * L, y);
+  float vs = s.pU[pi * L + ca] + s.pU[pk * L + cb], u = dg_u01f(s.wu[c]) * vs;
+  const struct dg_grain *A = s.g + x, *B = s.g + y;
+  float va[3] = {A->v[0], A->v[1], A->v[2]}, vb[3] = {B->v[0], B->v[1], B->v[2]};
+  if (exact) {
+    /* the exact OU transition of each grain from its time stamp to now: v <- f v + s z,
+     * f = exp(-gamma dt), s^2 = (T_g/m)(1 - f^2) */
+    uint32_t now = s.now[c], ta = A->tick, tb = B->tick;
+    float ema = expm1_neg(s.gtick[i] * (float)(now - ta)), fa = 1 + ema;
+    float emb = expm1_neg(s.gtick[k] * (float)(now - tb)), fb = 1 + emb;
+    float sa = sqrtf(s.tgm[i] * (-ema * (2 + ema))), sb = sqrtf(s.tgm[k] * (-emb * (2 + emb)));
+#pragma GCC unroll 3
+    for (int q = 0; q < 3; q++) {
+      va[q] = fsel(ta != now, fa * va[q] + sa * s.z[q][c], va[q]);
+      vb[q] = fsel(tb != now, fb * vb[q] + sb * s.z[3 + q][c], vb[q]);
+    }
   }
+  float g[3] = {va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]}, e[3], ratio;
+  if (paper) {
+    /* e uniform on the sphere, accepted with probability |g.e| / (U_a + U_b) */
+    dg_unit_vector(s.wc[c], s.wa[c], e);
+    ratio = fabsf(g[0] * e[0] + g[1] * e[1] + g[2] * e[2]);
+  } else {
+    /* accepted with probability |g| / (U_a + U_b); then e from the kernel |g.e|: in the
+     * frame of g, |cos theta| = sqrt(U) has density 2 |cos theta|, the azimuth is uniform */
+    float gn = sqrtf(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+    ratio = gn;
+    float cs = sqrtf(dg_u01f(s.wc[c])), s2 = 1 - cs * cs, sn = sqrtf(fsel(s2 > 0, s2, 0)), cp, sp;
+    dg_sincos_turn(s.wa[c], &cp, &sp);
+    cp *= sn, sp *= sn;
+    float ig = 1 / fsel(gn > 0, gn, 1), nx = g[0] * ig, ny = g[1] * ig, nz = g[2] * ig;
+    /* an orthonormal basis (p, q) of the plane normal to g (Duff et al., JCGT 6, 2017) */
+    float sg = fsel(nz < 0, -1.0f, 1.0f), aa = -1.0f / (sg + nz), bb = nx * ny * aa;
+    float px = 1 + sg * nx * nx * aa, py = sg * bb, pz = -sg * nx;
+    float qx = bb, qy = sg + ny * ny * aa, qz = -ny;
+    e[0] = cs * nx + cp * px + sp * qx;
+    e[1] = cs * ny + cp * py + sp * qy;
+    e[2] = cs * nz + cp * pz + sp * qz;
+  }
+  int f = null * ST_NULL | (1 - null) * ((u < ratio) * ST_ACCEPT | (ratio > vs) * ST_OVER);
+  s.sf[c] = (uint8_t)f, s.sca[c] = (uint8_t)ca, s.scb[c] = (uint8_t)cb;
+#pragma GCC unroll 3
+  for (int q = 0; q < 3; q++) s.sv[q][c] = va[q], s.sv[3 + q][c] = vb[q], s.sv[6 + q][c] = e[q];
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define DG_CLONES __attribute__((target_clones("arch=x86-64-v4", "default")))
+#else
+#define DG_CLONES
+#endif
+/* Stage candidates 0 .. len-1 of a draw. */
+static inline __attribute__((always_inline)) void stage_range(const struct stage_io s, int len,
+                                                               const int paper, const int exact) {
+#pragma omp simd
+  for (int c = 0; c < len; c++) stage_one(s, c, paper, exact);
+}
+DG_CLONES
+static void stage(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int len) {
+  int paper = d->opt.kernel == DG_KERNEL_PAPER, exact = d->thermostat == DG_THERMO_EXACT;
+  const struct stage_io s = stage_io_of(d, p, th);
+  if (paper && exact) stage_range(s, len, 1, 1);
+  else if (paper) stage_range(s, len, 1, 0);
+  else if (exact) stage_range(s, len, 0, 1);
+  else stage_range(s, len, 0, 0);
 }
 
 /* The class a grain of speed s (margin included) belongs to, raising the top bound when it
@@ -640,77 +794,49 @@ static inline int reclass(float *U, float s, struct dg_dsmc_part *P, int *raised
   return L - 1;
 }
 
-/* Candidate c of the current draw of sub-system p at time t. Returns 1 when the table must
- * be rebuilt (a bound was raised or a level outgrew its slots). */
-static int candidate(const struct dg_dsmc *dc, int p, struct dg_dsmc_thread *th, int c,
-                     double t) {
-  struct dg_dsmc *d = (struct dg_dsmc *)dc;
+/* Commit staged candidate c of sub-system p. Returns 1 when the table must be
+ * rebuilt (a bound was raised or a level outgrew its slots). */
+static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
   struct dg_dsmc_part *P = &d->part[p];
-  uint32_t code = th->code[c], x = th->cx[c], y = th->cy[c];
-  int i = (int)(code / L), l = (int)(code % L), k = (int)th->ck[c];
-  size_t pi = pk_index(d, p, i), pk = pk_index(d, p, k);
-  const uint32_t *bi = d->pb + pi * L, *bk = d->pb + pk * L;
-  if (x < bi[l] || y >= d->phi[pk] || x == y) {
+  int f = th->sf[c];
+  if (f & ST_NULL) {
     P->st.nulls++;
     return 0;
   }
-  int ca = class_at(bi, x), cb = class_at(bk, y);
-  float *Ui = d->pU + pi * L, *Uk = d->pU + pk * L;
-  float vs = Ui[ca] + Uk[cb], u = dg_u01f(th->w[6][c]) * vs, e[3];
-  struct dg_grain *A = d->g + x, *B = d->g + y;
-  float va[3] = {A->v[0], A->v[1], A->v[2]}, vb[3] = {B->v[0], B->v[1], B->v[2]};
-  if (d->thermostat == DG_THERMO_EXACT) {
-    uint32_t now = tick_of(d, t);
-    ou_touch(d, A, i, now, th->z, 0, c, va);
-    ou_touch(d, B, k, now, th->z, 3, c, vb);
-  }
-  float g[3] = {va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]};
-  if (d->opt.kernel == DG_KERNEL_PAPER) {
-    /* e uniform on the sphere, accepted with probability |g.e| / (U_a + U_b) */
-    dg_unit_vector(th->w[14][c], th->w[7][c], e);
-    float ge = fabsf(g[0] * e[0] + g[1] * e[1] + g[2] * e[2]);
-    if (ge > vs) P->st.overshoots++;
-    if (u >= ge) goto store;
-  } else {
-    /* accepted with probability |g| / (U_a + U_b); then e from the kernel |g.e|: in the
-     * frame of g, |cos theta| = sqrt(U) has density 2 |cos theta|, the azimuth is uniform */
-    float gn = sqrtf(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    if (gn > vs) P->st.overshoots++;
-    if (u >= gn) goto store;
-    float cs = sqrtf(dg_u01f(th->w[14][c])), sn = sqrtf(fmaxf(0.0f, 1 - cs * cs));
-    float phi = 6.283185307179586f * (float)(th->w[7][c] >> 8) * 0x1p-24f;
-    float cp = cosf(phi) * sn, sp = sinf(phi) * sn;
-    float nx = g[0] / gn, ny = g[1] / gn, nz = g[2] / gn;
-    /* an orthonormal basis (p, q) of the plane normal to g (Duff et al., JCGT 6, 2017) */
-    float sg = copysignf(1.0f, nz), aa = -1.0f / (sg + nz), bb = nx * ny * aa;
-    float px = 1 + sg * nx * nx * aa, py = sg * bb, pz = -sg * nx;
-    float qx = bb, qy = sg + ny * ny * aa, qz = -ny;
-    e[0] = cs * nx + cp * px + sp * qx;
-    e[1] = cs * ny + cp * py + sp * qy;
-    e[2] = cs * nz + cp * pz + sp * qz;
-  }
-  P->st.collisions++;
-  P->acc_kick++;
-  if (!d->opt.no_collisions) {
-    double eps = d->epsilon;
-    if (!d->eps_const) {
-      float ge = fabsf(g[0] * e[0] + g[1] * e[1] + g[2] * e[2]);
-      eps = d->r->eps(d->r, d->sqrt_akappa[(size_t)i * d->K + k] * powf(ge, 0.1f));
-      /* the 20-term series leaves [0, 1] far beyond its range (s > 1.2, NOTES.md 3) */
-      eps = eps < 0 ? 0 : eps > 1 ? 1 : eps;
+  uint32_t code = th->code[c], x = th->cx[c], y = th->cy[c];
+  int i = (int)(code / L), k = (int)th->ck[c], ca = th->sca[c], cb = th->scb[c];
+  size_t pi = pk_index(d, p, i), pk = pk_index(d, p, k);
+  float va[3], vb[3], e[3];
+  for (int q = 0; q < 3; q++) va[q] = th->sv[q][c], vb[q] = th->sv[3 + q][c], e[q] = th->sv[6 + q][c];
+  if (f & ST_OVER) P->st.overshoots++;
+  if (f & ST_ACCEPT) {
+    P->st.collisions++;
+    P->acc_kick++;
+    if (!d->opt.no_collisions) {
+      double eps = d->epsilon;
+      if (!d->eps_const) {
+        float ge = fabsf((va[0] - vb[0]) * e[0] + (va[1] - vb[1]) * e[1] + (va[2] - vb[2]) * e[2]);
+        eps = d->r->eps(d->r, d->sqrt_akappa[(size_t)i * d->K + k] * powf(ge, 0.1f));
+        /* the 20-term series leaves [0, 1] far beyond its range (s > 1.2, NOTES.md 3) */
+        eps = eps < 0 ? 0 : eps > 1 ? 1 : eps;
+      }
+      dg_dsmc_collide(va, vb, d->m[i], d->m[k], e, eps);
+      th->coll_species[i]++;
+      th->coll_species[k]++;
+      if (th->coll_pairs) th->coll_pairs[(size_t)i * d->K + k]++;
     }
-    dg_dsmc_collide(va, vb, d->m[i], d->m[k], e, eps);
-    th->coll_species[i]++;
-    th->coll_species[k]++;
-    if (th->coll_pairs) th->coll_pairs[(size_t)i * d->K + k]++;
   }
-store:
+  struct dg_grain *A = d->g + x, *B = d->g + y;
   for (int q = 0; q < 3; q++) A->v[q] = va[q], B->v[q] = vb[q];
+  if (d->thermostat == DG_THERMO_EXACT) A->tick = B->tick = th->now[c];
+  dirty_mark(th->dirty, x);
+  dirty_mark(th->dirty, y);
   int raised = 0, over = 0;
+  float *Ui = d->pU + pi * L, *Uk = d->pU + pk * L;
   int ea = reclass(Ui, speed(va) + d->mu[i], P, &raised);
-  if (ea != ca) over |= move_class(d, pi, &x, ca, ea, &y);
+  if (ea != ca) over |= move_class(d, pi, &x, ca, ea, &y, th->dirty);
   int eb = reclass(Uk, speed(vb) + d->mu[k], P, &raised);
-  if (eb != cb) over |= move_class(d, pk, &y, cb, eb, NULL);
+  if (eb != cb) over |= move_class(d, pk, &y, cb, eb, NULL, th->dirty);
   return raised | over;
 }
 
@@ -786,10 +912,12 @@ static void part_kick(struct dg_dsmc *d, int p, double t, struct dg_dsmc_thread 
   part_rebuild(d, p, th);
 }
 
-/* Sub-system p runs its candidates up to time t_stop. */
+/* Sub-system p runs its candidates up to time t_stop, a draw at a time: stage, then commit
+ * in order, staging again a candidate whose grains an earlier one of the draw wrote. */
 static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double t_stop) {
   struct dg_dsmc_part *P = &d->part[p];
   int kicking = d->thermostat != DG_THERMO_EXACT && !d->opt.no_gas;
+  int paper = d->opt.kernel == DG_KERNEL_PAPER, exact = d->thermostat == DG_THERMO_EXACT;
   double tk = ceil((double)P->N * d->h);
   uint64_t target = tk < 1 ? 1 : (uint64_t)tk;
   while (P->R > 0) {
@@ -797,19 +925,18 @@ static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
     if (room < 1) break;
     int len = room < CH ? (int)room : CH;
     draw(d, p, th, P->n, len);
-    for (int c = 0; c < PREFETCH && c < len; c++) {
-      __builtin_prefetch(d->g + th->cx[c], 1, 3);
-      __builtin_prefetch(d->g + th->cy[c], 1, 3);
-    }
+    if (exact)
+      for (int c = 0; c < len; c++) th->now[c] = tick_of(d, cand_time(P, P->n + 1 + (uint64_t)c));
+    if (!d->opt.unstaged) stage(d, p, th, len);
+    memset(th->dirty, 0, DIRTY_BITS / 8);
+    const struct stage_io io = stage_io_of(d, p, th);
     for (int c = 0; c < len; c++) {
-      if (c + PREFETCH < len) {
-        __builtin_prefetch(d->g + th->cx[c + PREFETCH], 1, 3);
-        __builtin_prefetch(d->g + th->cy[c + PREFETCH], 1, 3);
-      }
       P->n++;
       P->st.candidates++;
-      double t = P->t0 + (double)(P->n - P->n0) / P->R;
-      int rebuild = candidate(d, p, th, c, t);
+      double t = cand_time(P, P->n);
+      if (d->opt.unstaged || dirty_test(th->dirty, th->cx[c]) || dirty_test(th->dirty, th->cy[c]))
+        stage_one(io, c, paper, exact);
+      int rebuild = commit(d, p, th, c);
       if (kicking && P->acc_kick >= target) {
         part_kick(d, p, t, th);
         break;

@@ -77,15 +77,8 @@ void dg_normals_fill(int n, const uint32_t *restrict u, const uint32_t *restrict
     y = y * (1.5f - 0.5f * r2 * y * y);
     y = y * (1.5f - 0.5f * r2 * y * y);
     float rad = r2 * y;
-    /* angle 2 pi v / 2^32 = q pi/2 + pi/4 + t: quadrant q from the top two bits,
-     * t in [-pi/4, pi/4) from the other 30; Taylor series to t^9 and t^8 (error 2e-8). */
-    uint32_t q = v[i] >> 30;
-    float t = ((float)(v[i] & 0x3fffffffu) * 0x1p-30f - 0.5f) * 1.57079632679f, t2 = t * t;
-    float s = t * (1 + t2 * (-1.f / 6 + t2 * (1.f / 120 + t2 * (-1.f / 5040 + t2 * (1.f / 362880)))));
-    float c = 1 + t2 * (-0.5f + t2 * (1.f / 24 + t2 * (-1.f / 720 + t2 * (1.f / 40320))));
-    float cr = (c - s) * 0.707106781f, sr = (s + c) * 0.707106781f; /* rotated by pi/4 */
-    float cc = q == 0 ? cr : q == 1 ? -sr : q == 2 ? -cr : sr;
-    float ss = q == 0 ? sr : q == 1 ? cr : q == 2 ? -sr : -cr;
+    float cc, ss;
+    dg_sincos_turn(v[i], &cc, &ss);
     z0[i] = rad * cc, z1[i] = rad * ss;
   }
 }

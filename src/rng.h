@@ -62,13 +62,26 @@ static inline void dg_normal2(uint32_t w0, uint32_t w1, double *z0, double *z1) 
   *z1 = rad * sin(phi);
 }
 
+/* cos and sin of the angle 2 pi v / 2^32, branch-free (the vectoriser's form): quadrant q
+ * from the top two bits, the angle q pi/2 + pi/4 + t with t in [-pi/4, pi/4) from the
+ * other 30; Taylor series to t^9 and t^8 (error 2e-8). */
+static inline void dg_sincos_turn(uint32_t v, float *cs, float *sn) {
+  uint32_t q = v >> 30;
+  float t = ((float)(v & 0x3fffffffu) * 0x1p-30f - 0.5f) * 1.57079632679f, t2 = t * t;
+  float s = t * (1 + t2 * (-1.f / 6 + t2 * (1.f / 120 + t2 * (-1.f / 5040 + t2 * (1.f / 362880)))));
+  float c = 1 + t2 * (-0.5f + t2 * (1.f / 24 + t2 * (-1.f / 720 + t2 * (1.f / 40320))));
+  float cr = (c - s) * 0.707106781f, sr = (s + c) * 0.707106781f; /* rotated by pi/4 */
+  *cs = q == 0 ? cr : q == 1 ? -sr : q == 2 ? -cr : sr;
+  *sn = q == 0 ? sr : q == 1 ? cr : q == 2 ? -sr : -cr;
+}
+
 /* A uniform random unit vector from two words (Archimedes: z uniform in [-1,1]). */
 static inline void dg_unit_vector(uint32_t w0, uint32_t w1, float e[3]) {
-  float z = 2.0f * dg_u01f(w0) - 1.0f;
-  float rho = sqrtf(fmaxf(0.0f, 1.0f - z * z));
-  float phi = 6.283185307179586f * (float)(w1 >> 8) * 0x1p-24f;
-  e[0] = rho * cosf(phi);
-  e[1] = rho * sinf(phi);
+  float z = 2.0f * dg_u01f(w0) - 1.0f, r2 = 1.0f - z * z;
+  float rho = sqrtf(r2 > 0 ? r2 : 0), c, s;
+  dg_sincos_turn(w1, &c, &s);
+  e[0] = rho * c;
+  e[1] = rho * s;
   e[2] = z;
 }
 

@@ -372,7 +372,10 @@ static void test_fig1(void) {
     double z8 = (s8.T[j] - s.T[j]) / hypot(s8.err[j], s.err[j]);
     if (fabs(z8) > fabs(w8)) w8 = z8;
   }
-  CHECK(fabs(w8) < 3, "8 sub-systems = 1 system (T_1..T_5, Fig. 1 scene)",
+  /* each se is a batch-means estimate from 10 batches, so the difference over its combined
+   * se is Student t with about 18 degrees of freedom (Welch), and the worst of 5 species is
+   * taken: |t| > 4.6 has probability 1.1e-3 under agreement (|t| > 3 would have 3.8e-2) */
+  CHECK(fabs(w8) < 4.6, "8 sub-systems = 1 system (T_1..T_5, Fig. 1 scene)",
         "worst %.2f se; T_1 %.5f vs %.5f", w8, s8.T[0], s.T[0]);
   CHECK(x10.T[0] == s.T[0] && x10.T[9] == s.T[9], "exact thermostat does not depend on h",
         "T_1 %.9g vs %.9g", x10.T[0], s.T[0]);
@@ -421,6 +424,40 @@ static void test_repro(void) {
   sys_free(&c);
 }
 
+/* The vectorised stage pass (dsmc.c) against staging each candidate alone just before its
+ * commit: the same run, bit for bit, with the exact, paper and gaussian thermostats, the
+ * paper kernel and viscoelastic grains. T0 below T_g: bounds are raised and levels outgrow
+ * their slots, so draws are cut short. */
+static void test_staged(void) {
+  static const char *cases[][4] = {
+      {"dsmc.thermostat=exact", "collisions.model=constant", "collisions.viscoelastic=series",
+       "sampled kernel"},
+      {"dsmc.thermostat=paper", "collisions.model=constant", "collisions.viscoelastic=series",
+       "sampled kernel"},
+      {"dsmc.thermostat=gaussian", "collisions.model=viscoelastic",
+       "collisions.viscoelastic=series", "sampled kernel"},
+      {"dsmc.thermostat=exact", "collisions.model=viscoelastic", "collisions.viscoelastic=exact",
+       "paper kernel"}};
+  for (int i = 0; i < 4; i++) {
+    struct dg_dsmc_opts o[2] = {{0}, {0}};
+    uint64_t h[2] = {0, 0}, coll[2] = {0, 0};
+    for (int u = 0; u < 2; u++) {
+      struct sys y;
+      o[u].unstaged = u;
+      o[u].kernel = cases[i][3][0] == 'p' ? DG_KERNEL_PAPER : DG_KERNEL_SAMPLED;
+      if (sys_make(&y, &o[u], "dsmc.N1=3e5", "dsmc.threads=2", "dsmc.t_end=0.3", "dsmc.T0=0.2",
+                   cases[i][0], cases[i][1], cases[i][2], "collisions.akappa=0.1", NULL))
+        return;
+      dg_dsmc_advance(y.d, 0.3, NULL);
+      h[u] = grains_hash(y.d), coll[u] = y.d->st.collisions;
+      sys_free(&y);
+    }
+    CHECK(h[0] == h[1] && coll[0] == coll[1] && coll[0] > 0, "staged = unstaged (bit for bit)",
+          "%s, %s, %s, %s: collisions %llu vs %llu", cases[i][0], cases[i][1], cases[i][2], cases[i][3],
+          (unsigned long long)coll[0], (unsigned long long)coll[1]);
+  }
+}
+
 int main(void) {
   LONG = getenv("DG_LONG") && atoi(getenv("DG_LONG"));
   test_rng();
@@ -433,6 +470,7 @@ int main(void) {
   test_haff();
   test_elastic();
   test_repro();
+  test_staged();
   test_fig1();
   CHECK_DONE();
 }
