@@ -46,9 +46,12 @@
 #define PI 3.14159265358979323846
 
 /* Class bounds below the top one, in units of the species' thermal speed sqrt(T/m): the
- * seven that minimise the mean excess of the bound over the speed of a Maxwellian (the
- * mean of U - |v| is 0.22 sqrt(T/m) against 1.60 for <|v|>), found numerically. */
-static const float QB[L - 1] = {0.91f, 1.271f, 1.595f, 1.927f, 2.301f, 2.778f, 3.541f};
+ * three that minimise the mean bound over a Maxwellian (2.08 sqrt(T/m), top class at
+ * 5.5, against 1.60 for <|v|>), found numerically. Four classes, not more: the margin mu
+ * is added to every bound (about 1.1 sqrt(T/m) for the monomers of the Fig. 1 scene), so
+ * finer classes gain little acceptance (0.43 with 8 classes, 0.39 with 4) and cost class
+ * moves; 4 classes ran 15-25 % more collisions per second than 8 (bench, N1 = 1e6). */
+static const float QB[L - 1] = {1.4f, 2.1f, 3.0f};
 
 static int chunks_build(struct dg_dsmc *d);
 static inline uint64_t chunk_end(const struct dg_dsmc *d, uint64_t ch);

@@ -24,6 +24,10 @@
  *    U_b), twice the candidates) is kernel = DG_KERNEL_PAPER. A grain faster than the top
  *    bound raises it (counted); a candidate whose acceptance ratio exceeds 1 is counted
  *    (overshoots: the only approximation, and the run reports how often).
+ *  - Two passes a draw of candidates: a vectorised stage pass computes each candidate's
+ *    outcome from the state at the start of the draw, a commit pass applies them in order
+ *    and stages again alone a candidate whose grains an earlier one wrote (dsmc.c), so
+ *    the result is that of one candidate at a time, bit for bit.
  *  - Partitions. The grains of every species are split into P sub-systems of volume V/P
  *    (P a power of two set by N alone: 1 below 2^18 grains, up to 1024). Between two epochs
  *    the sub-systems run independently, one thread each at a time; at every epoch boundary
@@ -41,7 +45,7 @@
 #include "dustgas.h"
 #include "rng.h"
 
-#define DG_DSMC_LEVELS 8   /* speed classes per species */
+#define DG_DSMC_LEVELS 4   /* speed classes per species (dsmc.c: why 4) */
 
 /* One grain: velocity and, for the exact thermostat, the time it was last brought up to
  * date, in ticks of dg_dsmc.tick since dg_dsmc.t_base. */
