@@ -185,12 +185,6 @@ static double alias_build(struct dg_alias_entry *t, double *q, const uint32_t *c
   }
   return R;
 }
-static inline uint32_t alias_draw(const struct dg_alias_entry *t, uint32_t n, uint32_t w0,
-                                  uint32_t w1) {
-  const struct dg_alias_entry *e = &t[dg_uint_below(w0, n)];
-  return w1 < e->thresh ? e->self : e->alias;
-}
-
 /* ---- classes ------------------------------------------------------------------------- */
 static inline size_t pk_index(const struct dg_dsmc *d, int p, int j) {
   return (size_t)p * d->K + j;
@@ -843,6 +837,44 @@ static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
   return raised | over;
 }
 
+/* The time stamps of candidates 0 .. len-1 of a draw, numbered m0 + c from the clock's
+ * anchor t0: tick_of(cand_time()), vectorised. */
+DG_CLONES
+static void draw_times(double t0, double R, uint64_t m0, double t_base, double inv_tick,
+                       uint32_t *restrict now, int len) {
+#pragma omp simd
+  for (int c = 0; c < len; c++)
+    now[c] = (uint32_t)(int64_t)((t0 + (double)(m0 + (uint64_t)c) / R - t_base) * inv_tick + 0.5);
+}
+
+/* What the present tables make of the words w0 .. w5 of candidates 0 .. len-1: the (species,
+ * level) entry and the carrier slot, the partner species and slot (arguments, not the
+ * engine, and int indices: the vectoriser's form). */
+DG_CLONES
+static void draw_pairs(const struct dg_alias_entry *restrict top,
+                       const struct dg_alias_entry *restrict partner, int K,
+                       const uint32_t *restrict pcap, const uint32_t *restrict phi,
+                       const uint32_t *restrict plo, const uint32_t *restrict capP, int pK,
+                       const uint32_t *restrict w0, const uint32_t *restrict w1,
+                       const uint32_t *restrict w2, const uint32_t *restrict w3,
+                       const uint32_t *restrict w4, const uint32_t *restrict w5,
+                       uint32_t *restrict code, uint32_t *restrict ck, uint32_t *restrict cx,
+                       uint32_t *restrict cy, int len) {
+  uint32_t ntop = (uint32_t)K * L;
+#pragma omp simd
+  for (int c = 0; c < len; c++) {
+    int a = (int)dg_uint_below(w0[c], ntop);
+    uint32_t cd = w1[c] < top[a].thresh ? top[a].self : top[a].alias;
+    int i = (int)(cd / L), pi = pK + i;
+    uint32_t cap = pcap[pi * L + (int)(cd % L)];
+    int b = i * K + (int)dg_uint_below(w3[c], (uint32_t)K);
+    uint32_t k = w4[c] < partner[b].thresh ? partner[b].self : partner[b].alias;
+    code[c] = cd, ck[c] = k;
+    cx[c] = phi[pi] - cap + dg_uint_below(w2[c], cap);
+    cy[c] = plo[pK + (int)k] + dg_uint_below(w5[c], capP[k]);
+  }
+}
+
 /* The random numbers of candidates n0 .. n0 + len - 1 of sub-system p (vectorised) and what
  * the present tables make of them. Block 0: the (species, level) entry (two words), the
  * carrier slot, the partner species; block 1: its second word, the partner slot, the
@@ -863,17 +895,13 @@ static void draw(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, uint
     dg_normals_fill(len, w[12], w[13], th->z[4], th->z[5]);
   }
   int K = d->K;
-  uint32_t ntop = (uint32_t)K * L;
-  const struct dg_alias_entry *top = d->ptop + (size_t)p * ntop;
+  draw_pairs(d->ptop + (size_t)p * K * L, d->partner, K, d->pcap, d->phi, d->plo, d->capP,
+             (int)pk_index(d, p, 0), w[0], w[1], w[2], w[3], w[4], w[5], th->code, th->ck,
+             th->cx, th->cy, len);
+  /* the stage pass's loads of the grains are the misses of a draw: ask for them all now */
   for (int c = 0; c < len; c++) {
-    uint32_t code = alias_draw(top, ntop, w[0][c], w[1][c]);
-    int i = (int)(code / L);
-    size_t pi = pk_index(d, p, i);
-    uint32_t cap = d->pcap[pi * L + code % L];
-    uint32_t k = alias_draw(d->partner + (size_t)i * K, (uint32_t)K, w[3][c], w[4][c]);
-    th->code[c] = code, th->ck[c] = k;
-    th->cx[c] = d->phi[pi] - cap + dg_uint_below(w[2][c], cap);
-    th->cy[c] = d->plo[pk_index(d, p, (int)k)] + dg_uint_below(w[5][c], d->capP[k]);
+    __builtin_prefetch(d->g + th->cx[c]);
+    __builtin_prefetch(d->g + th->cy[c]);
   }
 }
 
@@ -928,8 +956,7 @@ static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
     if (room < 1) break;
     int len = room < CH ? (int)room : CH;
     draw(d, p, th, P->n, len);
-    if (exact)
-      for (int c = 0; c < len; c++) th->now[c] = tick_of(d, cand_time(P, P->n + 1 + (uint64_t)c));
+    if (exact) draw_times(P->t0, P->R, P->n + 1 - P->n0, d->t_base, d->inv_tick, th->now, len);
     if (!d->opt.unstaged) stage(d, p, th, len);
     memset(th->dirty, 0, DIRTY_BITS / 8);
     const struct stage_io io = stage_io_of(d, p, th);
