@@ -189,13 +189,18 @@ static double alias_build(struct dg_alias_entry *t, double *q, const uint32_t *c
 static inline size_t pk_index(const struct dg_dsmc *d, int p, int j) {
   return (size_t)p * d->K + j;
 }
-/* The class for speed s (the margin added), or -1 above the top bound: the number of bounds
- * below s (they increase), counted without branches. */
-static inline int class_for(const float *U, float s) {
+/* The class of a grain with |v|^2 = q, or -1 above the top bound: the number of bounds U_l
+ * with U_l < |v| + mu, counted as (U_l - mu)^2 < q (U_l > mu; no square root on the commit's
+ * path) without branches. */
+static inline int class_for(const float *U, float mu, float q) {
   int c = 0;
-  for (int l = 0; l < L; l++) c += U[l] < s;
+  for (int l = 0; l < L; l++) {
+    float t = U[l] - mu;
+    c += t * t < q;
+  }
   return c < L ? c : -1;
 }
+static inline float speed2(const float v[3]) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; }
 /* The class of position x in the range whose class starts are pb[o .. o + L - 1] (they do
  * not decrease); 32-bit indices, for the vectoriser's gathers. */
 static inline int class_at(const uint32_t *pb, uint32_t o, uint32_t x) {
@@ -256,12 +261,12 @@ static int sort_range(struct dg_dsmc *d, int p, int j) {
   }
   int raised = top > U[L - 1];
   if (raised) U[L - 1] = top * RAISE_MARGIN;
-  for (uint32_t x = lo; x < hi; x++) cnt[class_for(U, speed(g[x].v) + mu)]++;
+  for (uint32_t x = lo; x < hi; x++) cnt[class_for(U, mu, speed2(g[x].v))]++;
   uint32_t s = lo;
   for (int c = 0; c < L; c++) b[c] = next[c] = s, s += cnt[c], end[c] = s;
   for (int c = 0; c < L; c++)
     while (next[c] < end[c]) {
-      int e = class_for(U, speed(g[next[c]].v) + mu);
+      int e = class_for(U, mu, speed2(g[next[c]].v));
       if (e == c) next[c]++;
       else grain_swap(g, next[c], next[e]++);
     }
@@ -780,12 +785,13 @@ static void stage(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int
   else stage_range(s, len, 0, 0);
 }
 
-/* The class a grain of speed s (margin included) belongs to, raising the top bound when it
- * is faster than that; *raised is set then. */
-static inline int reclass(float *U, float s, struct dg_dsmc_part *P, int *raised) {
-  int e = class_for(U, s);
+/* The class of a grain of velocity v (species margin mu), raising the top bound when it is
+ * faster than that; *raised is set then. */
+static inline int reclass(float *U, float mu, const float v[3], struct dg_dsmc_part *P,
+                          int *raised) {
+  int e = class_for(U, mu, speed2(v));
   if (e >= 0) return e;
-  U[L - 1] = s * RAISE_MARGIN;
+  U[L - 1] = (speed(v) + mu) * RAISE_MARGIN;
   P->st.raises++;
   *raised = 1;
   return L - 1;
@@ -830,9 +836,9 @@ static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
   dirty_mark(th->dirty, y);
   int raised = 0, over = 0;
   float *Ui = d->pU + pi * L, *Uk = d->pU + pk * L;
-  int ea = reclass(Ui, speed(va) + d->mu[i], P, &raised);
+  int ea = reclass(Ui, d->mu[i], va, P, &raised);
   if (ea != ca) over |= move_class(d, pi, &x, ca, ea, &y, th->dirty);
-  int eb = reclass(Uk, speed(vb) + d->mu[k], P, &raised);
+  int eb = reclass(Uk, d->mu[k], vb, P, &raised);
   if (eb != cb) over |= move_class(d, pk, &y, cb, eb, NULL, th->dirty);
   return raised | over;
 }
