@@ -42,6 +42,7 @@
 #define PART_MAX 1024           /* ... and there are at most this many */
 #define RAISE_MARGIN 1.02f      /* a raised top bound sits this much above the speed seen */
 #define SLICES 8                /* slices of an epoch (the times a run can be stopped) */
+#define EPOCH_COLLISIONS 2.0    /* collisions per grain in an epoch (README: why 2) */
 #define MARGIN 2.0              /* the thermostat margin in units of the drift over 1/nu */
 #define PI 3.14159265358979323846
 
@@ -254,11 +255,13 @@ static int sort_range(struct dg_dsmc *d, int p, int j) {
   float *U = d->pU + pi * L, mu = d->mu[j];
   struct dg_grain *g = d->g;
   uint32_t cnt[L] = {0}, next[L], end[L];
-  float top = 0;
+  float q = 0; /* the largest |v|^2: sqrt and + mu keep the order, so top is the largest
+                 |v| + mu, with one square root */
   for (uint32_t x = lo; x < hi; x++) {
-    float s = speed(g[x].v) + mu;
-    if (s > top) top = s;
+    float s2 = speed2(g[x].v);
+    q = s2 > q ? s2 : q;
   }
+  float top = sqrtf(q) + mu;
   int raised = top > U[L - 1];
   if (raised) U[L - 1] = top * RAISE_MARGIN;
   for (uint32_t x = lo; x < hi; x++) cnt[class_for(U, mu, speed2(g[x].v))]++;
@@ -600,8 +603,8 @@ static void mix_pass(struct dg_dsmc *d) {
 /* The start of an epoch (swap: after an exchange): from the stored velocities, each
  * species' thermal speed s and largest speed; the thermostat margins; the class bounds
  * s QB + mu (top: above the largest speed); every range sorted; new tables; the epoch's
- * length (about one collision per grain, from the Maxwellian collision frequencies, and at
- * most 1/(8 gamma)). */
+ * length (about EPOCH_COLLISIONS collisions per grain, from the Maxwellian collision
+ * frequencies, and at most 1/(8 gamma)). */
 static void epoch_start(struct dg_dsmc *d, int swap) {
   int K = d->K;
   if (swap && d->P > 1) mix_pass(d);
@@ -649,7 +652,7 @@ static void epoch_start(struct dg_dsmc *d, int swap) {
   double gmax = 0;
   for (int j = 0; j < K; j++)
     if (d->gamma[j] > gmax) gmax = d->gamma[j];
-  d->dt_mix = rate > 0 ? (double)d->N / rate : 1;
+  d->dt_mix = rate > 0 ? EPOCH_COLLISIONS * d->N / rate : 1;
   if (gmax > 0 && d->dt_mix > 0.125 / gmax) d->dt_mix = 0.125 / gmax;
   d->t_mix = d->t + d->dt_mix;
   for (int p = 0; p < d->P; p++)

@@ -31,7 +31,7 @@
  *  - Partitions. The grains of every species are split into P sub-systems of volume V/P
  *    (P a power of two set by N alone: 1 below 2^18 grains, up to 1024). Between two epochs
  *    the sub-systems run independently, one thread each at a time; at every epoch boundary
- *    (about one collision per grain) pairs of sub-systems exchange a random half of their
+ *    (about two collisions per grain) pairs of sub-systems exchange a random half of their
  *    grains (a hypercube pattern), so that they form one well-mixed system. Results depend
  *    on the seed and P, never on the thread count.
  *
