@@ -972,12 +972,11 @@ static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
     for (int c = 0; c < len; c++) {
       P->n++;
       P->st.candidates++;
-      double t = cand_time(P, P->n);
       if (d->opt.unstaged || dirty_test(th->dirty, th->cx[c]) || dirty_test(th->dirty, th->cy[c]))
         stage_one(io, c, paper, exact);
       int rebuild = commit(d, p, th, c);
       if (kicking && P->acc_kick >= target) {
-        part_kick(d, p, t, th);
+        part_kick(d, p, cand_time(P, P->n), th);
         break;
       }
       if (rebuild) {
