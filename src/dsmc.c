@@ -65,7 +65,7 @@ struct dg_dsmc_thread {
   float *sv[9];                 /* staged: velocities after the thermostat (a, b), then e */
   uint8_t *sf, *sca, *scb;      /* staged: ST_* flags, the classes of a and b */
   uint32_t *now;                /* the candidates' times as time stamps (exact thermostat) */
-  uint64_t *dirty;              /* positions written in this draw (hashed; see part_run) */
+  uint64_t *dirty;              /* positions written in this draw (hashed; see "candidates") */
   uint64_t *coll_species, *coll_pairs;
   double *q;                    /* scratch weights for table builds (K L) */
   uint32_t *sm, *lg;            /* scratch for the alias build */
@@ -76,8 +76,11 @@ struct dg_dsmc_thread {
 static struct dg_rng rng_of(const struct dg_dsmc *d) { return d->rng; }
 
 /* The time stamp of time t: the nearest tick (t >= t_base). */
+static inline uint32_t tick_at(double t_base, double inv_tick, double t) {
+  return (uint32_t)(int64_t)((t - t_base) * inv_tick + 0.5);
+}
 static inline uint32_t tick_of(const struct dg_dsmc *d, double t) {
-  return (uint32_t)(int64_t)((t - d->t_base) * d->inv_tick + 0.5);
+  return tick_at(d->t_base, d->inv_tick, t);
 }
 
 /* The Ornstein-Uhlenbeck factors over dt for species j: v <- f v + s z, z ~ N(0, I),
@@ -767,11 +770,6 @@ static inline __attribute__((always_inline)) void stage_one(const struct stage_i
   for (int q = 0; q < 3; q++) s.sv[q][c] = va[q], s.sv[3 + q][c] = vb[q], s.sv[6 + q][c] = e[q];
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define DG_CLONES __attribute__((target_clones("arch=x86-64-v4", "default")))
-#else
-#define DG_CLONES
-#endif
 /* Stage candidates 0 .. len-1 of a draw. */
 static inline __attribute__((always_inline)) void stage_range(const struct stage_io s, int len,
                                                                const int paper, const int exact) {
@@ -853,7 +851,7 @@ static void draw_times(double t0, double R, uint64_t m0, double t_base, double i
                        uint32_t *restrict now, int len) {
 #pragma omp simd
   for (int c = 0; c < len; c++)
-    now[c] = (uint32_t)(int64_t)((t0 + (double)(m0 + (uint64_t)c) / R - t_base) * inv_tick + 0.5);
+    now[c] = tick_at(t_base, inv_tick, t0 + (double)(m0 + (uint64_t)c) / R);
 }
 
 /* What the present tables make of the words w0 .. w5 of candidates 0 .. len-1: the (species,

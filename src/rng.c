@@ -11,12 +11,6 @@
 #define PHILOX_W0 0x9E3779B9u
 #define PHILOX_W1 0xBB67AE85u
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#define DG_CLONES __attribute__((target_clones("arch=x86-64-v4", "default")))
-#else
-#define DG_CLONES
-#endif
-
 /* Philox 4x32-10 (Salmon et al., SC'11), as Random123's philox4x32: ten rounds of two
  * 32x32 -> 64 multiplications, the key bumped by the Weyl constants between rounds. */
 DG_CLONES

@@ -24,6 +24,14 @@ enum {
 
 struct dg_rng { philox4x32_key_t key; };
 
+/* Vectorised loops (here and in dsmc.c) are compiled twice, for x86-64-v4 (AVX-512) and the
+ * default, the better one picked when the program starts; not under the sanitizer. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define DG_CLONES __attribute__((target_clones("arch=x86-64-v4", "default")))
+#else
+#define DG_CLONES
+#endif
+
 static inline void dg_rng_init(struct dg_rng *r, unsigned long seed) {
   r->key.v[0] = (uint32_t)seed;
   r->key.v[1] = (uint32_t)((uint64_t)seed >> 32) ^ 0x9E3779B9u;
