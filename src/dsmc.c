@@ -45,6 +45,9 @@
 #define EPOCH_COLLISIONS 2.0    /* collisions per grain in an epoch (README: why 2) */
 #define MARGIN 2.0              /* the thermostat margin in units of the drift over 1/nu */
 #define PI 3.14159265358979323846
+/* The stage pass indexes the grain store by 32-bit signed word offsets (4 per grain; see
+ * stage_one); a larger system stages each candidate alone, by the commit (same numbers). */
+#define STAGE_GRAINS ((uint64_t)1 << 29)
 
 /* Class bounds below the top one, in units of the species' thermal speed sqrt(T/m): the
  * three that minimise the mean bound over a Maxwellian (2.08 sqrt(T/m), top class at
@@ -136,15 +139,21 @@ static inline float speed(const float v[3]) {
 /* ---- the collision rule -------------------------------------------------------------- */
 /* Eq. v1v2 with m_eff = m_a m_b/(m_a + m_b): v_a -= (m_eff/m_a)(1+eps)(g.e)e,
  * v_b += (m_eff/m_b)(1+eps)(g.e)e. The kinetic energy drops by (1-eps^2) m_eff (g.e)^2/2. */
-void dg_dsmc_collide(float va[3], float vb[3], double ma, double mb, const float e[3],
-                     double eps) {
+static inline __attribute__((always_inline)) void collide(float va[3], float vb[3], double ma,
+                                                         double mb, const float e[3],
+                                                         double eps) {
   float ge = (va[0] - vb[0]) * e[0] + (va[1] - vb[1]) * e[1] + (va[2] - vb[2]) * e[2];
   float p = (float)((1 + eps) * ge);
   float ca = (float)(mb / (ma + mb)) * p, cb = (float)(ma / (ma + mb)) * p;
+#pragma GCC unroll 3
   for (int c = 0; c < 3; c++) {
     va[c] -= ca * e[c];
     vb[c] += cb * e[c];
   }
+}
+void dg_dsmc_collide(float va[3], float vb[3], double ma, double mb, const float e[3],
+                     double eps) {
+  collide(va, vb, ma, mb, e, eps);
 }
 
 /* ---- alias tables --------------------------------------------------------------------- */
@@ -207,10 +216,10 @@ static inline int class_for(const float *U, float mu, float q) {
 static inline float speed2(const float v[3]) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; }
 /* The class of position x in the range whose class starts are pb[o .. o + L - 1] (they do
  * not decrease); 32-bit indices, for the vectoriser's gathers. */
-static inline int class_at(const uint32_t *pb, uint32_t o, uint32_t x) {
+static inline int class_at(const uint32_t *pb, int o, uint32_t x) {
   int c = 0;
 #pragma GCC unroll 8
-  for (uint32_t l = 1; l < L; l++) c += pb[o + l] <= x;
+  for (int l = 1; l < L; l++) c += pb[o + l] <= x;
   return c;
 }
 static inline void grain_swap(struct dg_grain *g, uint32_t x, uint32_t y) {
@@ -719,20 +728,34 @@ static struct stage_io stage_io_of(const struct dg_dsmc *d, int p, struct dg_dsm
 /* Stage candidate c of a draw (see above). A null candidate (empty slot, or the
  * carrier drawn as its own partner) loads the carrier twice. */
 static inline __attribute__((always_inline)) void stage_one(const struct stage_io s, int c,
-                                                             const int paper, const int exact) {
-  uint32_t code = s.code[c], x = s.cx[c], y = s.cy[c], k = s.ck[c];
-  uint32_t i = code / L, l = code % L;
-  uint32_t pi = s.pK + i, pk = s.pK + k; /* 32 bits (P K L < 2^23): 32-bit gathers */
+                                                             const int paper, const int exact,
+                                                             const int wide) {
+  /* every index is a signed int (P K L < 2^28; 4 N < 2^31 unless wide, see STAGE_GRAINS),
+   * so that the loads become 32-bit hardware gathers */
+  uint32_t x = s.cx[c], y = s.cy[c];
+  int code = (int)s.code[c], k = (int)s.ck[c], i = code / L, l = code % L;
+  int pi = (int)s.pK + i, pk = (int)s.pK + k;
   int null = (x < s.pb[pi * L + l]) | (y >= s.phi[pk]) | (x == y);
   y = null ? x : y;
   int ca = class_at(s.pb, pi * L, x), cb = class_at(s.pb, pk * L, y);
   float vs = s.pU[pi * L + ca] + s.pU[pk * L + cb], u = dg_u01f(s.wu[c]) * vs;
-  const struct dg_grain *A = s.g + x, *B = s.g + y;
-  float va[3] = {A->v[0], A->v[1], A->v[2]}, vb[3] = {B->v[0], B->v[1], B->v[2]};
+  float va[3], vb[3];
+  uint32_t ta, tb;
+  if (wide) {
+    const struct dg_grain *A = s.g + x, *B = s.g + y;
+    va[0] = A->v[0], va[1] = A->v[1], va[2] = A->v[2], ta = A->tick;
+    vb[0] = B->v[0], vb[1] = B->v[1], vb[2] = B->v[2], tb = B->tick;
+  } else { /* grain x is floats 4x .. 4x + 2 of the store, its tick word 4x + 3 */
+    const float *gv = (const float *)(const void *)s.g;
+    const uint32_t *gt = (const uint32_t *)(const void *)s.g + 3;
+    int xa = (int)x * 4, xb = (int)y * 4;
+    va[0] = gv[xa], va[1] = gv[xa + 1], va[2] = gv[xa + 2], ta = gt[xa];
+    vb[0] = gv[xb], vb[1] = gv[xb + 1], vb[2] = gv[xb + 2], tb = gt[xb];
+  }
   if (exact) {
     /* the exact OU transition of each grain from its time stamp to now: v <- f v + s z,
      * f = exp(-gamma dt), s^2 = (T_g/m)(1 - f^2) */
-    uint32_t now = s.now[c], ta = A->tick, tb = B->tick;
+    uint32_t now = s.now[c];
     float ema = expm1_neg(s.gtick[i] * (float)(now - ta)), fa = 1 + ema;
     float emb = expm1_neg(s.gtick[k] * (float)(now - tb)), fb = 1 + emb;
     float sa = sqrtf(s.tgm[i] * (-ema * (2 + ema))), sb = sqrtf(s.tgm[k] * (-emb * (2 + emb)));
@@ -774,7 +797,7 @@ static inline __attribute__((always_inline)) void stage_one(const struct stage_i
 static inline __attribute__((always_inline)) void stage_range(const struct stage_io s, int len,
                                                                const int paper, const int exact) {
 #pragma omp simd
-  for (int c = 0; c < len; c++) stage_one(s, c, paper, exact);
+  for (int c = 0; c < len; c++) stage_one(s, c, paper, exact, 0);
 }
 DG_CLONES
 static void stage(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int len) {
@@ -810,7 +833,8 @@ static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
   uint32_t code = th->code[c], x = th->cx[c], y = th->cy[c];
   int i = (int)(code / L), k = (int)th->ck[c], ca = th->sca[c], cb = th->scb[c];
   size_t pi = pk_index(d, p, i), pk = pk_index(d, p, k);
-  float va[3], vb[3], e[3];
+  float va[3], vb[3], e[3]; /* kept in registers: the loops are unrolled, collide inlined */
+#pragma GCC unroll 3
   for (int q = 0; q < 3; q++) va[q] = th->sv[q][c], vb[q] = th->sv[3 + q][c], e[q] = th->sv[6 + q][c];
   if (f & ST_OVER) P->st.overshoots++;
   if (f & ST_ACCEPT) {
@@ -824,13 +848,14 @@ static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
         /* the 20-term series leaves [0, 1] far beyond its range (s > 1.2, NOTES.md 3) */
         eps = eps < 0 ? 0 : eps > 1 ? 1 : eps;
       }
-      dg_dsmc_collide(va, vb, d->m[i], d->m[k], e, eps);
+      collide(va, vb, d->m[i], d->m[k], e, eps);
       th->coll_species[i]++;
       th->coll_species[k]++;
       if (th->coll_pairs) th->coll_pairs[(size_t)i * d->K + k]++;
     }
   }
   struct dg_grain *A = d->g + x, *B = d->g + y;
+#pragma GCC unroll 3
   for (int q = 0; q < 3; q++) A->v[q] = va[q], B->v[q] = vb[q];
   if (d->thermostat == DG_THERMO_EXACT) A->tick = B->tick = th->now[c];
   dirty_mark(th->dirty, x);
@@ -956,6 +981,7 @@ static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
   struct dg_dsmc_part *P = &d->part[p];
   int kicking = d->thermostat != DG_THERMO_EXACT && !d->opt.no_gas;
   int paper = d->opt.kernel == DG_KERNEL_PAPER, exact = d->thermostat == DG_THERMO_EXACT;
+  int staged = !d->opt.unstaged && d->N <= STAGE_GRAINS;
   double tk = ceil((double)P->N * d->h);
   uint64_t target = tk < 1 ? 1 : (uint64_t)tk;
   while (P->R > 0) {
@@ -964,14 +990,14 @@ static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
     int len = room < CH ? (int)room : CH;
     draw(d, p, th, P->n, len);
     if (exact) draw_times(P->t0, P->R, P->n + 1 - P->n0, d->t_base, d->inv_tick, th->now, len);
-    if (!d->opt.unstaged) stage(d, p, th, len);
+    if (staged) stage(d, p, th, len);
     memset(th->dirty, 0, DIRTY_BITS / 8);
     const struct stage_io io = stage_io_of(d, p, th);
     for (int c = 0; c < len; c++) {
       P->n++;
       P->st.candidates++;
-      if (d->opt.unstaged || dirty_test(th->dirty, th->cx[c]) || dirty_test(th->dirty, th->cy[c]))
-        stage_one(io, c, paper, exact);
+      if (!staged || dirty_test(th->dirty, th->cx[c]) || dirty_test(th->dirty, th->cy[c]))
+        stage_one(io, c, paper, exact, 1);
       int rebuild = commit(d, p, th, c);
       if (kicking && P->acc_kick >= target) {
         part_kick(d, p, cand_time(P, P->n), th);
