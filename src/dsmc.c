@@ -267,16 +267,26 @@ static int sort_range(struct dg_dsmc *d, int p, int j) {
   float *U = d->pU + pi * L, mu = d->mu[j];
   struct dg_grain *g = d->g;
   uint32_t cnt[L] = {0}, next[L], end[L];
-  float q = 0; /* the largest |v|^2: sqrt and + mu keep the order, so top is the largest
-                 |v| + mu, with one square root */
+  /* count the classes and find the largest |v|^2 in one pass (sqrt and + mu keep the
+   * order, so top is the largest |v| + mu, with one square root); a grain above the top
+   * bound (rare: the epoch's bounds lie above every speed) raises it, and the count is
+   * taken again */
+  float q = 0;
+  int above = 0;
   for (uint32_t x = lo; x < hi; x++) {
     float s2 = speed2(g[x].v);
+    int c = class_for(U, mu, s2);
     q = s2 > q ? s2 : q;
+    above |= c < 0;
+    cnt[c < 0 ? L - 1 : c]++;
   }
   float top = sqrtf(q) + mu;
-  int raised = top > U[L - 1];
-  if (raised) U[L - 1] = top * RAISE_MARGIN;
-  for (uint32_t x = lo; x < hi; x++) cnt[class_for(U, mu, speed2(g[x].v))]++;
+  int raised = above || top > U[L - 1];
+  if (raised) {
+    U[L - 1] = top * RAISE_MARGIN;
+    memset(cnt, 0, sizeof cnt);
+    for (uint32_t x = lo; x < hi; x++) cnt[class_for(U, mu, speed2(g[x].v))]++;
+  }
   uint32_t s = lo;
   for (int c = 0; c < L; c++) b[c] = next[c] = s, s += cnt[c], end[c] = s;
   for (int c = 0; c < L; c++)

@@ -76,6 +76,16 @@ static void test_rng(void) {
     for (int c = 0; c < 4; c++) bad += z[c] != w[c][i];
   }
   CHECK(bad == 0, "rng batch equals block", "%d mismatches", bad);
+  /* across a wrap of the counter's low word (the carry of the 16-lane form), and a length
+   * that is not a multiple of 16 */
+  uint64_t i0 = ((uint64_t)7 << 32) - 21;
+  dg_rng_fill(&r, i0, 45, 0, DG_RNG_TEST, w[0], w[1], w[2], w[3]);
+  bad = 0;
+  for (int i = 0; i < 45; i++) {
+    dg_rng_block(&r, i0 + (uint64_t)i, 0, DG_RNG_TEST, z);
+    for (int c = 0; c < 4; c++) bad += z[c] != w[c][i];
+  }
+  CHECK(bad == 0, "rng batch equals block across a counter carry", "%d mismatches", bad);
   /* moments of the batch normals: <z^2> = 1, <z^4> = 3 within 3 standard errors */
   static float z0[N], z1[N];
   double s1 = 0, s2 = 0, s4 = 0;
