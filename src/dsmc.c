@@ -72,6 +72,7 @@ struct dg_dsmc_thread {
   uint64_t *coll_species, *coll_pairs;
   double *q;                    /* scratch weights for table builds (K L) */
   uint32_t *sm, *lg;            /* scratch for the alias build */
+  uint8_t *cls;                 /* scratch for sorting a range: its grains' classes */
   char pad[64];
 };
 
@@ -259,41 +260,76 @@ static void part_rebuild(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th) {
   P->st.rebuilds++;
 }
 
-/* Sort the grains of species j in sub-system p into classes (in place, American flag sort);
- * a grain above the top bound raises it (returns 1 then). */
-static int sort_range(struct dg_dsmc *d, int p, int j) {
+/* The classes of the n grains whose velocities start at gv (stride 4 floats), in cls, and
+ * their counts cnt[c] (a grain above the top bound counted in the top class, and stored
+ * as L); returns the number above it, *qmax the largest |v|^2. tt[l] = (U_l - mu)^2:
+ * class_for's arithmetic, vectorised. */
+DG_CLONES
+static uint32_t class_counts(const float *restrict gv, uint32_t n, const float tt[L],
+                             uint8_t *restrict cls, uint32_t cnt[L], float *qmax) {
+  uint32_t n0 = 0, n1 = 0, n2 = 0, n3 = 0, n4 = 0;
+  float q = 0;
+  _Static_assert(L == 4, "class_counts counts 4 classes");
+#pragma omp simd reduction(+ : n0, n1, n2, n3, n4) reduction(max : q)
+  for (uint32_t x = 0; x < n; x++) {
+    const float *v = gv + 4 * (size_t)x;
+    float s2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    int c = (tt[0] < s2) + (tt[1] < s2) + (tt[2] < s2) + (tt[3] < s2);
+    cls[x] = (uint8_t)c;
+    n0 += c == 0, n1 += c == 1, n2 += c == 2, n3 += c == 3, n4 += c == 4;
+    q = s2 > q ? s2 : q;
+  }
+  cnt[0] = n0, cnt[1] = n1, cnt[2] = n2, cnt[3] = n3 + n4;
+  *qmax = q;
+  return n4;
+}
+/* The first x in [x, end) with cls[x] != c, or end: 8 bytes at a time. */
+static inline uint32_t skip_class(const uint8_t *cls, uint32_t x, uint32_t end, int c) {
+  const uint64_t pat = 0x0101010101010101ull * (uint8_t)c;
+  for (; x + 8 <= end; x += 8) {
+    uint64_t w;
+    memcpy(&w, cls + x, 8);
+    if (w ^ pat) return x + (uint32_t)__builtin_ctzll(w ^ pat) / 8;
+  }
+  while (x < end && cls[x] == c) x++;
+  return x;
+}
+
+/* Sort the grains of species j in sub-system p into classes (in place, American flag sort),
+ * with cls (th) as scratch; a grain above the top bound raises it (returns 1 then). The
+ * classes are computed once, in a vectorised pass, and move with the grains; most grains
+ * are in place in steady state (the classes were kept during the last epoch), and runs of
+ * them are skipped 8 at a time. */
+static int sort_range(struct dg_dsmc *d, int p, int j, uint8_t *cls) {
   size_t pi = pk_index(d, p, j);
   uint32_t lo = d->plo[pi], hi = d->phi[pi], *b = d->pb + pi * L;
-  float *U = d->pU + pi * L, mu = d->mu[j];
-  struct dg_grain *g = d->g;
-  uint32_t cnt[L] = {0}, next[L], end[L];
-  /* count the classes and find the largest |v|^2 in one pass (sqrt and + mu keep the
-   * order, so top is the largest |v| + mu, with one square root); a grain above the top
-   * bound (rare: the epoch's bounds lie above every speed) raises it, and the count is
-   * taken again */
-  float q = 0;
-  int above = 0;
-  for (uint32_t x = lo; x < hi; x++) {
-    float s2 = speed2(g[x].v);
-    int c = class_for(U, mu, s2);
-    q = s2 > q ? s2 : q;
-    above |= c < 0;
-    cnt[c < 0 ? L - 1 : c]++;
-  }
+  float *U = d->pU + pi * L, mu = d->mu[j], tt[L];
+  struct dg_grain *g = d->g + lo; /* positions from here on are relative to lo */
+  const float *gv = (const float *)(const void *)g;
+  uint32_t cnt[L], next[L], end[L], n = hi - lo;
+  for (int l = 0; l < L; l++) tt[l] = (U[l] - mu) * (U[l] - mu);
+  /* the counts and the largest |v|^2 in one pass (sqrt and + mu keep the order, so top is
+   * the largest |v| + mu, with one square root); a grain above the top bound (rare: the
+   * epoch's bounds lie above every speed) raises it, and the count is taken again */
+  float q;
+  uint32_t above = class_counts(gv, n, tt, cls, cnt, &q);
   float top = sqrtf(q) + mu;
   int raised = above || top > U[L - 1];
   if (raised) {
     U[L - 1] = top * RAISE_MARGIN;
-    memset(cnt, 0, sizeof cnt);
-    for (uint32_t x = lo; x < hi; x++) cnt[class_for(U, mu, speed2(g[x].v))]++;
+    tt[L - 1] = (U[L - 1] - mu) * (U[L - 1] - mu);
+    class_counts(gv, n, tt, cls, cnt, &q);
   }
-  uint32_t s = lo;
-  for (int c = 0; c < L; c++) b[c] = next[c] = s, s += cnt[c], end[c] = s;
+  uint32_t s = 0;
+  for (int c = 0; c < L; c++) b[c] = lo + s, next[c] = s, s += cnt[c], end[c] = s;
   for (int c = 0; c < L; c++)
-    while (next[c] < end[c]) {
-      int e = class_for(U, mu, speed2(g[next[c]].v));
-      if (e == c) next[c]++;
-      else grain_swap(g, next[c], next[e]++);
+    for (;;) {
+      uint32_t x = next[c] = skip_class(cls, next[c], end[c], c);
+      if (x >= end[c]) break;
+      int e = cls[x];
+      uint32_t t = next[e]++;
+      grain_swap(g, x, t);
+      cls[x] = cls[t], cls[t] = (uint8_t)e;
     }
   return raised;
 }
@@ -458,7 +494,13 @@ static int parts_build(struct dg_dsmc *d) {
       d->phi[pi] = (uint32_t)(d->off[j] + d->cnt[j] * (uint64_t)(p + 1) / P);
       d->part[p].N += d->phi[pi] - d->plo[pi];
     }
-  for (int j = 0; j < K; j++) d->capP[j] = (uint32_t)((d->cnt[j] + P - 1) / P);
+  uint32_t longest = 0; /* the longest range */
+  for (int j = 0; j < K; j++) {
+    d->capP[j] = (uint32_t)((d->cnt[j] + P - 1) / P);
+    if (d->capP[j] > longest) longest = d->capP[j];
+  }
+  for (int t = 0; t < d->threads; t++) d->thr[t].cls = xcalloc(longest + 8, 1, &fail);
+  if (fail) return dg_error_set(DG_EFAIL, "dsmc: out of memory for the sort buffers");
   double Vp = d->V / P, c = d->opt.kernel == DG_KERNEL_PAPER ? 2 : 1;
   struct dg_dsmc_thread *th = &d->thr[0];
   for (int i = 0; i < K; i++) {
@@ -570,7 +612,7 @@ void dg_dsmc_free(struct dg_dsmc *d) {
       free(th->cx), free(th->cy), free(th->code), free(th->ck);
       for (int c = 0; c < 9; c++) free(th->sv[c]);
       free(th->sf), free(th->sca), free(th->scb), free(th->dirty), free(th->now);
-      free(th->q), free(th->sm), free(th->lg);
+      free(th->q), free(th->sm), free(th->lg), free(th->cls);
       free(th->coll_species), free(th->coll_pairs);
     }
   free(d->thr);
@@ -592,6 +634,9 @@ double dg_dsmc_bytes(const struct dg_dsmc *d) {
   if (d->coll_pairs) b += 8.0 * d->K * d->K * (1 + d->threads);
   b += d->threads * (CH * 4.0 * 26 + KL * 16.0 + 8.0 * d->K);
   b += d->nchunk * (4 + 8 + 24.0);
+  uint32_t longest = 0;
+  for (int j = 0; j < d->K; j++) longest = d->capP[j] > longest ? d->capP[j] : longest;
+  b += d->threads * (longest + 8.0);
   return b;
 }
 
@@ -687,7 +732,7 @@ static void epoch_start(struct dg_dsmc *d, int swap) {
   int tasks = d->P * K;
 #pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
   for (int t = 0; t < tasks; t++)
-    if (sort_range(d, t / K, t % K)) {
+    if (sort_range(d, t / K, t % K, d->thr[omp_get_thread_num()].cls)) {
 #pragma omp atomic
       d->part[t / K].st.raises++;
     }
@@ -976,7 +1021,7 @@ static void part_kick(struct dg_dsmc *d, int p, double t, struct dg_dsmc_thread 
       float *v = d->g[a].v;
       for (int c = 0; c < 3; c++) v[c] = f * v[c] + s * z[c];
     }
-    P->st.raises += (uint64_t)sort_range(d, p, j);
+    P->st.raises += (uint64_t)sort_range(d, p, j, th->cls);
   }
   P->t_kick = t;
   P->kicks++;
