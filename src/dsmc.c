@@ -204,15 +204,17 @@ static inline size_t pk_index(const struct dg_dsmc *d, int p, int j) {
   return (size_t)p * d->K + j;
 }
 /* The class of a grain with |v|^2 = q, or -1 above the top bound: the number of bounds U_l
- * with U_l < |v| + mu, counted as (U_l - mu)^2 < q (U_l > mu; no square root on the commit's
- * path) without branches. */
-static inline int class_for(const float *U, float mu, float q) {
+ * with U_l < |v| + mu, counted as T_l = (U_l - mu)^2 < q (U_l > mu; no square root on the
+ * commit's path) without branches. T is kept with U (thresholds()). */
+static inline int class_for(const float *T, float q) {
   int c = 0;
-  for (int l = 0; l < L; l++) {
-    float t = U[l] - mu;
-    c += t * t < q;
-  }
+  for (int l = 0; l < L; l++) c += T[l] < q;
   return c < L ? c : -1;
+}
+/* T_l = (U_l - mu)^2 from the bounds of (part, species) index pi of species j. */
+static inline void thresholds(struct dg_dsmc *d, size_t pi, int j) {
+  const float *U = d->pU + pi * L;
+  for (int l = 0; l < L; l++) d->pT[pi * L + l] = (U[l] - d->mu[j]) * (U[l] - d->mu[j]);
 }
 static inline float speed2(const float v[3]) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; }
 /* The class of position x in the range whose class starts are pb[o .. o + L - 1] (they do
@@ -262,8 +264,8 @@ static void part_rebuild(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th) {
 
 /* The classes of the n grains whose velocities start at gv (stride 4 floats), in cls, and
  * their counts cnt[c] (a grain above the top bound counted in the top class, and stored
- * as L); returns the number above it, *qmax the largest |v|^2. tt[l] = (U_l - mu)^2:
- * class_for's arithmetic, vectorised. */
+ * as L); returns the number above it, *qmax the largest |v|^2. tt: the thresholds T_l,
+ * class_for's test, vectorised. */
 DG_CLONES
 static uint32_t class_counts(const float *restrict gv, uint32_t n, const float tt[L],
                              uint8_t *restrict cls, uint32_t cnt[L], float *qmax) {
@@ -303,11 +305,10 @@ static inline uint32_t skip_class(const uint8_t *cls, uint32_t x, uint32_t end, 
 static int sort_range(struct dg_dsmc *d, int p, int j, uint8_t *cls) {
   size_t pi = pk_index(d, p, j);
   uint32_t lo = d->plo[pi], hi = d->phi[pi], *b = d->pb + pi * L;
-  float *U = d->pU + pi * L, mu = d->mu[j], tt[L];
+  float *U = d->pU + pi * L, mu = d->mu[j], *tt = d->pT + pi * L;
   struct dg_grain *g = d->g + lo; /* positions from here on are relative to lo */
   const float *gv = (const float *)(const void *)g;
   uint32_t cnt[L], next[L], end[L], n = hi - lo;
-  for (int l = 0; l < L; l++) tt[l] = (U[l] - mu) * (U[l] - mu);
   /* the counts and the largest |v|^2 in one pass (sqrt and + mu keep the order, so top is
    * the largest |v| + mu, with one square root); a grain above the top bound (rare: the
    * epoch's bounds lie above every speed) raises it, and the count is taken again */
@@ -317,7 +318,7 @@ static int sort_range(struct dg_dsmc *d, int p, int j, uint8_t *cls) {
   int raised = above || top > U[L - 1];
   if (raised) {
     U[L - 1] = top * RAISE_MARGIN;
-    tt[L - 1] = (U[L - 1] - mu) * (U[L - 1] - mu);
+    thresholds(d, pi, j);
     class_counts(gv, n, tt, cls, cnt, &q);
   }
   uint32_t s = 0;
@@ -349,8 +350,9 @@ static inline int dirty_test(const uint64_t *dirty, uint32_t x) {
  * grains at the class boundaries (which stay in their classes); *y, a position to follow,
  * is updated if the grain there is moved; the positions swapped are marked in `dirty`.
  * Returns 1 when a level outgrew its slots. */
-static int move_class(struct dg_dsmc *d, size_t pi, uint32_t *x, int c, int e, uint32_t *y,
-                      uint64_t *dirty) {
+static inline __attribute__((always_inline)) int move_class(struct dg_dsmc *d, size_t pi,
+                                                            uint32_t *x, int c, int e, uint32_t *y,
+                                                            uint64_t *dirty) {
   uint32_t *b = d->pb + pi * L, pos = *x;
   int over = 0;
   while (c < e) { /* up: swap with the last of class c, which then starts class c + 1 */
@@ -480,7 +482,7 @@ static int parts_build(struct dg_dsmc *d) {
   d->part = xcalloc(P, sizeof *d->part, &fail);
   d->plo = xcalloc((size_t)P * K, 4, &fail), d->phi = xcalloc((size_t)P * K, 4, &fail);
   d->pb = xcalloc((size_t)P * KL, 4, &fail), d->pcap = xcalloc((size_t)P * KL, 4, &fail);
-  d->pU = xcalloc((size_t)P * KL, 4, &fail);
+  d->pU = xcalloc((size_t)P * KL, 4, &fail), d->pT = xcalloc((size_t)P * KL, 4, &fail);
   d->mu = xcalloc(K, 4, &fail);
   d->ptop = xcalloc((size_t)P * KL, sizeof *d->ptop, &fail);
   d->partner = xcalloc((size_t)K * K, sizeof *d->partner, &fail);
@@ -619,7 +621,7 @@ void dg_dsmc_free(struct dg_dsmc *d) {
   free(d->off), free(d->cnt), free(d->m), free(d->sigma), free(d->gamma);
   free(d->gtick), free(d->tgm);
   free(d->coll_species), free(d->coll_pairs), free(d->g), free(d->sqrt_akappa);
-  free(d->part), free(d->plo), free(d->phi), free(d->pb), free(d->pcap), free(d->pU);
+  free(d->part), free(d->plo), free(d->phi), free(d->pb), free(d->pcap), free(d->pU), free(d->pT);
   free(d->mu), free(d->ptop), free(d->partner), free(d->capP), free(d->S);
   free(d->ch_sp), free(d->ch_lo), free(d->ch_f);
   free(d);
@@ -629,7 +631,7 @@ double dg_dsmc_bytes(const struct dg_dsmc *d) {
   size_t KL = (size_t)d->K * L;
   double b = (double)d->N * sizeof *d->g + sizeof *d;
   b += d->K * (8.0 * 5 + 4 * 4 + 8 + 8) + (double)d->K * d->K * sizeof *d->partner;
-  b += d->P * (sizeof *d->part + 8.0 * d->K + KL * (12.0 + sizeof *d->ptop));
+  b += d->P * (sizeof *d->part + 8.0 * d->K + KL * (16.0 + sizeof *d->ptop));
   if (d->sqrt_akappa) b += 4.0 * d->K * d->K;
   if (d->coll_pairs) b += 8.0 * d->K * d->K * (1 + d->threads);
   b += d->threads * (CH * 4.0 * 26 + KL * 16.0 + 8.0 * d->K);
@@ -728,6 +730,7 @@ static void epoch_start(struct dg_dsmc *d, int swap) {
       for (int l = 0; l < L - 1; l++) U[l] = s * QB[l] + mu;
       float top = (float)sth[K + j] + mu;
       U[L - 1] = (top > 1.1f * U[L - 2] ? top : 1.1f * U[L - 2]) * RAISE_MARGIN;
+      thresholds(d, pk_index(d, p, j), j);
     }
   int tasks = d->P * K;
 #pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
@@ -866,11 +869,12 @@ static void stage(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int
 
 /* The class of a grain of velocity v (species margin mu), raising the top bound when it is
  * faster than that; *raised is set then. */
-static inline int reclass(float *U, float mu, const float v[3], struct dg_dsmc_part *P,
-                          int *raised) {
-  int e = class_for(U, mu, speed2(v));
+static inline int reclass(struct dg_dsmc *d, size_t pi, int j, const float v[3],
+                          struct dg_dsmc_part *P, int *raised) {
+  int e = class_for(d->pT + pi * L, speed2(v));
   if (e >= 0) return e;
-  U[L - 1] = (speed(v) + mu) * RAISE_MARGIN;
+  d->pU[pi * L + L - 1] = (speed(v) + d->mu[j]) * RAISE_MARGIN;
+  thresholds(d, pi, j);
   P->st.raises++;
   *raised = 1;
   return L - 1;
@@ -916,10 +920,9 @@ static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
   dirty_mark(th->dirty, x);
   dirty_mark(th->dirty, y);
   int raised = 0, over = 0;
-  float *Ui = d->pU + pi * L, *Uk = d->pU + pk * L;
-  int ea = reclass(Ui, d->mu[i], va, P, &raised);
+  int ea = reclass(d, pi, i, va, P, &raised);
   if (ea != ca) over |= move_class(d, pi, &x, ca, ea, &y, th->dirty);
-  int eb = reclass(Uk, d->mu[k], vb, P, &raised);
+  int eb = reclass(d, pk, k, vb, P, &raised);
   if (eb != cb) over |= move_class(d, pk, &y, cb, eb, NULL, th->dirty);
   return raised | over;
 }
@@ -1183,7 +1186,10 @@ static void merge_counts(struct dg_dsmc *d) {
 }
 
 int dg_dsmc_rebuild(struct dg_dsmc *d) {
-  for (int p = 0; p < d->P; p++) part_table(d, p, &d->thr[0]);
+  for (int p = 0; p < d->P; p++) {
+    for (int j = 0; j < d->K; j++) thresholds(d, pk_index(d, p, j), j);
+    part_table(d, p, &d->thr[0]);
+  }
   stats_sum(d);
   return DG_OK;
 }

@@ -127,6 +127,7 @@ struct dg_dsmc {
   uint32_t *plo, *phi;
   uint32_t *pb, *pcap;   /* class starts; slots of each level (suffix) in the table */
   float *pU;             /* class bounds */
+  float *pT;             /* (U_l - mu)^2 of each bound: the class test on |v|^2 */
   float *mu;             /* thermostat margin of each species */
   struct dg_alias_entry *ptop; /* per part: K L entries (species, level) */
   struct dg_alias_entry *partner; /* K x K: partner species given the carrier's */
