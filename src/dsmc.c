@@ -35,6 +35,10 @@
 
 #include "dsmc.h"
 #include "rng.h"
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
+#include <immintrin.h>
+#define DG_AVX512_INTRINSICS 1
+#endif
 
 #define L DG_DSMC_LEVELS
 #define CH 256                  /* candidates drawn at a time */
@@ -45,9 +49,6 @@
 #define EPOCH_COLLISIONS 2.0    /* collisions per grain in an epoch (README: why 2) */
 #define MARGIN 2.0              /* the thermostat margin in units of the drift over 1/nu */
 #define PI 3.14159265358979323846
-/* The stage pass indexes the grain store by 32-bit signed word offsets (4 per grain; see
- * stage_one); a larger system stages each candidate alone, by the commit (same numbers). */
-#define STAGE_GRAINS ((uint64_t)1 << 29)
 
 /* Class bounds below the top one, in units of the species' thermal speed sqrt(T/m): the
  * three that minimise the mean bound over a Maxwellian (2.08 sqrt(T/m), top class at
@@ -65,6 +66,8 @@ struct dg_dsmc_thread {
   uint32_t *w[16];              /* four blocks of words of each candidate of a draw */
   float *z[6];                  /* their OU normals */
   uint32_t *cx, *cy, *code, *ck;/* the candidates: carrier slot, partner slot, (i, l), k */
+  float *gv[6];                 /* the grains of a draw, loaded: v of a, v of b */
+  uint32_t *gt[2];              /* ... and their time stamps */
   float *sv[9];                 /* staged: velocities after the thermostat (a, b), then e */
   uint8_t *sf, *sca, *scb;      /* staged: ST_* flags, the classes of a and b */
   uint32_t *now;                /* the candidates' times as time stamps (exact thermostat) */
@@ -463,6 +466,8 @@ static int threads_alloc(struct dg_dsmc *d) {
     th->cx = xcalloc(CH, 4, &fail), th->cy = xcalloc(CH, 4, &fail);
     th->code = xcalloc(CH, 4, &fail), th->ck = xcalloc(CH, 4, &fail);
     for (int c = 0; c < 9; c++) th->sv[c] = xcalloc(CH, 4, &fail);
+    for (int c = 0; c < 6; c++) th->gv[c] = xcalloc(CH, 4, &fail);
+    th->gt[0] = xcalloc(CH, 4, &fail), th->gt[1] = xcalloc(CH, 4, &fail);
     th->sf = xcalloc(CH, 1, &fail), th->sca = xcalloc(CH, 1, &fail), th->scb = xcalloc(CH, 1, &fail);
     th->dirty = xcalloc(DIRTY_BITS / 64, 8, &fail);
     th->now = xcalloc(CH, 4, &fail);
@@ -613,6 +618,8 @@ void dg_dsmc_free(struct dg_dsmc *d) {
       for (int c = 0; c < 6; c++) free(th->z[c]);
       free(th->cx), free(th->cy), free(th->code), free(th->ck);
       for (int c = 0; c < 9; c++) free(th->sv[c]);
+      for (int c = 0; c < 6; c++) free(th->gv[c]);
+      free(th->gt[0]), free(th->gt[1]);
       free(th->sf), free(th->sca), free(th->scb), free(th->dirty), free(th->now);
       free(th->q), free(th->sm), free(th->lg), free(th->cls);
       free(th->coll_species), free(th->coll_pairs);
@@ -634,7 +641,7 @@ double dg_dsmc_bytes(const struct dg_dsmc *d) {
   b += d->P * (sizeof *d->part + 8.0 * d->K + KL * (16.0 + sizeof *d->ptop));
   if (d->sqrt_akappa) b += 4.0 * d->K * d->K;
   if (d->coll_pairs) b += 8.0 * d->K * d->K * (1 + d->threads);
-  b += d->threads * (CH * 4.0 * 26 + KL * 16.0 + 8.0 * d->K);
+  b += d->threads * (CH * (4.0 * 42 + 3) + DIRTY_BITS / 8 + KL * 16.0 + 8.0 * d->K);
   b += d->nchunk * (4 + 8 + 24.0);
   uint32_t longest = 0;
   for (int j = 0; j < d->K; j++) longest = d->capP[j] > longest ? d->capP[j] : longest;
@@ -768,7 +775,9 @@ struct stage_io {
   const float *z[6];
   const uint32_t *pb, *phi;
   const float *pU, *gtick, *tgm;
-  const struct dg_grain *g;
+  const struct dg_grain *g;      /* (staging alone) */
+  const float *gv[6];            /* (the stage pass) the grains, loaded (load_grains) */
+  const uint32_t *gt[2];
   uint32_t pK;                   /* p K: the sub-system's first (part, species) index */
   float *sv[9];
   uint8_t *sf, *sca, *scb;
@@ -776,7 +785,9 @@ struct stage_io {
 static struct stage_io stage_io_of(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th) {
   struct stage_io s = {th->code, th->cx, th->cy, th->ck, th->w[6], th->w[14], th->w[7], th->now,
                        {th->z[0], th->z[1], th->z[2], th->z[3], th->z[4], th->z[5]},
-                       d->pb, d->phi, d->pU, d->gtick, d->tgm, d->g, (uint32_t)pk_index(d, p, 0),
+                       d->pb, d->phi, d->pU, d->gtick, d->tgm, d->g,
+                       {th->gv[0], th->gv[1], th->gv[2], th->gv[3], th->gv[4], th->gv[5]},
+                       {th->gt[0], th->gt[1]}, (uint32_t)pk_index(d, p, 0),
                        {th->sv[0], th->sv[1], th->sv[2], th->sv[3], th->sv[4], th->sv[5],
                         th->sv[6], th->sv[7], th->sv[8]},
                        th->sf, th->sca, th->scb};
@@ -787,9 +798,9 @@ static struct stage_io stage_io_of(const struct dg_dsmc *d, int p, struct dg_dsm
  * carrier drawn as its own partner) loads the carrier twice. */
 static inline __attribute__((always_inline)) void stage_one(const struct stage_io s, int c,
                                                              const int paper, const int exact,
-                                                             const int wide) {
-  /* every index is a signed int (P K L < 2^28; 4 N < 2^31 unless wide, see STAGE_GRAINS),
-   * so that the loads become 32-bit hardware gathers */
+                                                             const int alone) {
+  /* every index is a signed int (P K L < 2^28), so that the loads become 32-bit hardware
+   * gathers */
   uint32_t x = s.cx[c], y = s.cy[c];
   int code = (int)s.code[c], k = (int)s.ck[c], i = code / L, l = code % L;
   int pi = (int)s.pK + i, pk = (int)s.pK + k;
@@ -799,16 +810,14 @@ static inline __attribute__((always_inline)) void stage_one(const struct stage_i
   float vs = s.pU[pi * L + ca] + s.pU[pk * L + cb], u = dg_u01f(s.wu[c]) * vs;
   float va[3], vb[3];
   uint32_t ta, tb;
-  if (wide) {
+  if (alone) { /* from the store, as it is now */
     const struct dg_grain *A = s.g + x, *B = s.g + y;
     va[0] = A->v[0], va[1] = A->v[1], va[2] = A->v[2], ta = A->tick;
     vb[0] = B->v[0], vb[1] = B->v[1], vb[2] = B->v[2], tb = B->tick;
-  } else { /* grain x is floats 4x .. 4x + 2 of the store, its tick word 4x + 3 */
-    const float *gv = (const float *)(const void *)s.g;
-    const uint32_t *gt = (const uint32_t *)(const void *)s.g + 3;
-    int xa = (int)x * 4, xb = (int)y * 4;
-    va[0] = gv[xa], va[1] = gv[xa + 1], va[2] = gv[xa + 2], ta = gt[xa];
-    vb[0] = gv[xb], vb[1] = gv[xb + 1], vb[2] = gv[xb + 2], tb = gt[xb];
+  } else { /* loaded at the start of the draw; a null candidate's b is a */
+    va[0] = s.gv[0][c], va[1] = s.gv[1][c], va[2] = s.gv[2][c], ta = s.gt[0][c];
+    vb[0] = fsel(null, va[0], s.gv[3][c]), vb[1] = fsel(null, va[1], s.gv[4][c]);
+    vb[2] = fsel(null, va[2], s.gv[5][c]), tb = null ? ta : s.gt[1][c];
   }
   if (exact) {
     /* the exact OU transition of each grain from its time stamp to now: v <- f v + s z,
@@ -857,14 +866,65 @@ static inline __attribute__((always_inline)) void stage_range(const struct stage
 #pragma omp simd
   for (int c = 0; c < len; c++) stage_one(s, c, paper, exact, 0);
 }
+/* The grains of candidates 0 .. len-1 of a draw, carrier (a) and partner (b), into
+ * structure-of-arrays form: v in gv[0..2] (a) and gv[3..5] (b), the time stamps in gt. A
+ * null candidate's partner slot may lie past its species' grains but not past the store.
+ * With AVX-512: four 16-byte grains to a register and a 4 x 4 transpose, a quarter of the
+ * work of the hardware gathers that the stage pass would otherwise make of these loads. */
+static void load_grains_scalar(const struct dg_grain *g, const uint32_t *cx, const uint32_t *cy,
+                               int c0, int len, float *const gv[6], uint32_t *const gt[2]) {
+  for (int c = c0; c < len; c++) {
+    const struct dg_grain *A = g + cx[c], *B = g + cy[c];
+    for (int q = 0; q < 3; q++) gv[q][c] = A->v[q], gv[3 + q][c] = B->v[q];
+    gt[0][c] = A->tick, gt[1][c] = B->tick;
+  }
+}
+#ifdef DG_AVX512_INTRINSICS
+__attribute__((target("avx512f"))) static void load16(const struct dg_grain *g,
+                                                      const uint32_t *ix, float *v0, float *v1,
+                                                      float *v2, uint32_t *t) {
+  __m512 r[4];
+  for (int k = 0; k < 4; k++) { /* lane j of r[k]: grain 4 j + k */
+    r[k] = _mm512_castps128_ps512(_mm_loadu_ps(g[ix[k]].v));
+    r[k] = _mm512_insertf32x4(r[k], _mm_loadu_ps(g[ix[4 + k]].v), 1);
+    r[k] = _mm512_insertf32x4(r[k], _mm_loadu_ps(g[ix[8 + k]].v), 2);
+    r[k] = _mm512_insertf32x4(r[k], _mm_loadu_ps(g[ix[12 + k]].v), 3);
+  }
+  __m512 lo01 = _mm512_unpacklo_ps(r[0], r[1]), hi01 = _mm512_unpackhi_ps(r[0], r[1]);
+  __m512 lo23 = _mm512_unpacklo_ps(r[2], r[3]), hi23 = _mm512_unpackhi_ps(r[2], r[3]);
+  __m512d a = _mm512_castps_pd(lo01), b = _mm512_castps_pd(lo23);
+  __m512d e = _mm512_castps_pd(hi01), f = _mm512_castps_pd(hi23);
+  _mm512_storeu_ps(v0, _mm512_castpd_ps(_mm512_unpacklo_pd(a, b)));
+  _mm512_storeu_ps(v1, _mm512_castpd_ps(_mm512_unpackhi_pd(a, b)));
+  _mm512_storeu_ps(v2, _mm512_castpd_ps(_mm512_unpacklo_pd(e, f)));
+  _mm512_storeu_si512(t, _mm512_castpd_si512(_mm512_unpackhi_pd(e, f)));
+}
+#endif
+static void load_grains(const struct dg_grain *g, const uint32_t *cx, const uint32_t *cy,
+                        int len, float *const gv[6], uint32_t *const gt[2]) {
+  int c = 0;
+#ifdef DG_AVX512_INTRINSICS
+  if (__builtin_cpu_supports("avx512f"))
+    for (; c + 16 <= len; c += 16) {
+      load16(g, cx + c, gv[0] + c, gv[1] + c, gv[2] + c, gt[0] + c);
+      load16(g, cy + c, gv[3] + c, gv[4] + c, gv[5] + c, gt[1] + c);
+    }
+#endif
+  load_grains_scalar(g, cx, cy, c, len, gv, gt);
+}
+
 DG_CLONES
-static void stage(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int len) {
+static void stage_pass(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int len) {
   int paper = d->opt.kernel == DG_KERNEL_PAPER, exact = d->thermostat == DG_THERMO_EXACT;
   const struct stage_io s = stage_io_of(d, p, th);
   if (paper && exact) stage_range(s, len, 1, 1);
   else if (paper) stage_range(s, len, 1, 0);
   else if (exact) stage_range(s, len, 0, 1);
   else stage_range(s, len, 0, 0);
+}
+static void stage(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int len) {
+  load_grains(d->g, th->cx, th->cy, len, th->gv, th->gt);
+  stage_pass(d, p, th, len);
 }
 
 /* The class of a grain of velocity v (species margin mu), raising the top bound when it is
@@ -977,21 +1037,21 @@ static void draw(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, uint
   uint32_t **w = th->w;
   dg_rng_fill(&rng, idx, len, 0, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
   dg_rng_fill(&rng, idx, len, 1, DG_RNG_CAND, w[4], w[5], w[6], w[7]);
+  int K = d->K;
+  draw_pairs(d->ptop + (size_t)p * K * L, d->partner, K, d->pcap, d->phi, d->plo, d->capP,
+             (int)pk_index(d, p, 0), w[0], w[1], w[2], w[3], w[4], w[5], th->code, th->ck,
+             th->cx, th->cy, len);
+  /* the grains are the misses of a draw: ask for them all now, before the other numbers */
+  for (int c = 0; c < len; c++) {
+    __builtin_prefetch(d->g + th->cx[c]);
+    __builtin_prefetch(d->g + th->cy[c]);
+  }
   dg_rng_fill(&rng, idx, len, 3, DG_RNG_CAND, w[12], w[13], w[14], w[15]);
   if (d->thermostat == DG_THERMO_EXACT) {
     dg_rng_fill(&rng, idx, len, 2, DG_RNG_CAND, w[8], w[9], w[10], w[11]);
     dg_normals_fill(len, w[8], w[9], th->z[0], th->z[1]);
     dg_normals_fill(len, w[10], w[11], th->z[2], th->z[3]);
     dg_normals_fill(len, w[12], w[13], th->z[4], th->z[5]);
-  }
-  int K = d->K;
-  draw_pairs(d->ptop + (size_t)p * K * L, d->partner, K, d->pcap, d->phi, d->plo, d->capP,
-             (int)pk_index(d, p, 0), w[0], w[1], w[2], w[3], w[4], w[5], th->code, th->ck,
-             th->cx, th->cy, len);
-  /* the stage pass's loads of the grains are the misses of a draw: ask for them all now */
-  for (int c = 0; c < len; c++) {
-    __builtin_prefetch(d->g + th->cx[c]);
-    __builtin_prefetch(d->g + th->cy[c]);
   }
 }
 
@@ -1039,7 +1099,7 @@ static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
   struct dg_dsmc_part *P = &d->part[p];
   int kicking = d->thermostat != DG_THERMO_EXACT && !d->opt.no_gas;
   int paper = d->opt.kernel == DG_KERNEL_PAPER, exact = d->thermostat == DG_THERMO_EXACT;
-  int staged = !d->opt.unstaged && d->N <= STAGE_GRAINS;
+  int staged = !d->opt.unstaged;
   double tk = ceil((double)P->N * d->h);
   uint64_t target = tk < 1 ? 1 : (uint64_t)tk;
   while (P->R > 0) {
