@@ -62,10 +62,16 @@ static int chunks_build(struct dg_dsmc *d);
 static inline uint64_t chunk_end(const struct dg_dsmc *d, uint64_t ch);
 static void epoch_start(struct dg_dsmc *d, int swap);
 
+/* The first two blocks of words of each candidate of a draw and its pairs: carrier slot,
+ * partner slot, (i, l), k. */
+struct pair_bufs {
+  uint32_t *w[8];
+  uint32_t *cx, *cy, *code, *ck;
+};
 struct dg_dsmc_thread {
-  uint32_t *w[16];              /* four blocks of words of each candidate of a draw */
+  struct pair_bufs pr, ahead;   /* the draw being committed; the next one, drawn ahead */
+  uint32_t *w[16];              /* words 8 .. 15: the other two blocks of the draw */
   float *z[6];                  /* their OU normals */
-  uint32_t *cx, *cy, *code, *ck;/* the candidates: carrier slot, partner slot, (i, l), k */
   float *gv[6];                 /* the grains of a draw, loaded: v of a, v of b */
   uint32_t *gt[2];              /* ... and their time stamps */
   float *sv[9];                 /* staged: velocities after the thermostat (a, b), then e */
@@ -461,10 +467,14 @@ static int threads_alloc(struct dg_dsmc *d) {
   if (fail) return dg_error_set(DG_EFAIL, "dsmc: out of memory");
   for (int t = 0; t < d->threads; t++) {
     struct dg_dsmc_thread *th = &d->thr[t];
-    for (int c = 0; c < 16; c++) th->w[c] = xcalloc(CH, 4, &fail);
+    for (int c = 8; c < 16; c++) th->w[c] = xcalloc(CH, 4, &fail);
+    for (int b = 0; b < 2; b++) {
+      struct pair_bufs *B = b ? &th->ahead : &th->pr;
+      for (int c = 0; c < 8; c++) B->w[c] = xcalloc(CH, 4, &fail);
+      B->cx = xcalloc(CH, 4, &fail), B->cy = xcalloc(CH, 4, &fail);
+      B->code = xcalloc(CH, 4, &fail), B->ck = xcalloc(CH, 4, &fail);
+    }
     for (int c = 0; c < 6; c++) th->z[c] = xcalloc(CH, 4, &fail);
-    th->cx = xcalloc(CH, 4, &fail), th->cy = xcalloc(CH, 4, &fail);
-    th->code = xcalloc(CH, 4, &fail), th->ck = xcalloc(CH, 4, &fail);
     for (int c = 0; c < 9; c++) th->sv[c] = xcalloc(CH, 4, &fail);
     for (int c = 0; c < 6; c++) th->gv[c] = xcalloc(CH, 4, &fail);
     th->gt[0] = xcalloc(CH, 4, &fail), th->gt[1] = xcalloc(CH, 4, &fail);
@@ -614,9 +624,13 @@ void dg_dsmc_free(struct dg_dsmc *d) {
   if (d->thr)
     for (int t = 0; t < d->threads; t++) {
       struct dg_dsmc_thread *th = &d->thr[t];
-      for (int c = 0; c < 16; c++) free(th->w[c]);
+      for (int c = 8; c < 16; c++) free(th->w[c]);
+      for (int b = 0; b < 2; b++) {
+        struct pair_bufs *B = b ? &th->ahead : &th->pr;
+        for (int c = 0; c < 8; c++) free(B->w[c]);
+        free(B->cx), free(B->cy), free(B->code), free(B->ck);
+      }
       for (int c = 0; c < 6; c++) free(th->z[c]);
-      free(th->cx), free(th->cy), free(th->code), free(th->ck);
       for (int c = 0; c < 9; c++) free(th->sv[c]);
       for (int c = 0; c < 6; c++) free(th->gv[c]);
       free(th->gt[0]), free(th->gt[1]);
@@ -641,7 +655,7 @@ double dg_dsmc_bytes(const struct dg_dsmc *d) {
   b += d->P * (sizeof *d->part + 8.0 * d->K + KL * (16.0 + sizeof *d->ptop));
   if (d->sqrt_akappa) b += 4.0 * d->K * d->K;
   if (d->coll_pairs) b += 8.0 * d->K * d->K * (1 + d->threads);
-  b += d->threads * (CH * (4.0 * 42 + 3) + DIRTY_BITS / 8 + KL * 16.0 + 8.0 * d->K);
+  b += d->threads * (CH * (4.0 * 54 + 3) + DIRTY_BITS / 8 + KL * 16.0 + 8.0 * d->K);
   b += d->nchunk * (4 + 8 + 24.0);
   uint32_t longest = 0;
   for (int j = 0; j < d->K; j++) longest = d->capP[j] > longest ? d->capP[j] : longest;
@@ -783,7 +797,8 @@ struct stage_io {
   uint8_t *sf, *sca, *scb;
 };
 static struct stage_io stage_io_of(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th) {
-  struct stage_io s = {th->code, th->cx, th->cy, th->ck, th->w[6], th->w[14], th->w[7], th->now,
+  struct stage_io s = {th->pr.code, th->pr.cx, th->pr.cy, th->pr.ck, th->pr.w[6], th->w[14],
+                       th->pr.w[7], th->now,
                        {th->z[0], th->z[1], th->z[2], th->z[3], th->z[4], th->z[5]},
                        d->pb, d->phi, d->pU, d->gtick, d->tgm, d->g,
                        {th->gv[0], th->gv[1], th->gv[2], th->gv[3], th->gv[4], th->gv[5]},
@@ -923,7 +938,7 @@ static void stage_pass(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th
   else stage_range(s, len, 0, 0);
 }
 static void stage(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int len) {
-  load_grains(d->g, th->cx, th->cy, len, th->gv, th->gt);
+  load_grains(d->g, th->pr.cx, th->pr.cy, len, th->gv, th->gt);
   stage_pass(d, p, th, len);
 }
 
@@ -949,8 +964,8 @@ static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
     P->st.nulls++;
     return 0;
   }
-  uint32_t code = th->code[c], x = th->cx[c], y = th->cy[c];
-  int i = (int)(code / L), k = (int)th->ck[c], ca = th->sca[c], cb = th->scb[c];
+  uint32_t code = th->pr.code[c], x = th->pr.cx[c], y = th->pr.cy[c];
+  int i = (int)(code / L), k = (int)th->pr.ck[c], ca = th->sca[c], cb = th->scb[c];
   size_t pi = pk_index(d, p, i), pk = pk_index(d, p, k);
   float va[3], vb[3], e[3]; /* kept in registers: the loops are unrolled, collide inlined */
 #pragma GCC unroll 3
@@ -1026,26 +1041,33 @@ static void draw_pairs(const struct dg_alias_entry *restrict top,
 }
 
 /* The random numbers of candidates n0 .. n0 + len - 1 of sub-system p (vectorised) and what
- * the present tables make of them. Block 0: the (species, level) entry (two words), the
- * carrier slot, the partner species; block 1: its second word, the partner slot, the
- * acceptance, the azimuth; block 2 and words 0, 1 of block 3: six OU normals; word 2 of
- * block 3: the polar angle of e. */
-static void draw(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, uint64_t n0,
-                 int len) {
+ * the present tables make of them, in two steps. draw_front: block 0, the (species, level)
+ * entry (two words), the carrier slot, the partner species; block 1, its second word, the
+ * partner slot, the acceptance, the azimuth; the pairs, and a prefetch of their grains.
+ * draw_back: block 2 and words 0, 1 of block 3, six OU normals; word 2 of block 3, the polar
+ * angle of e. */
+static void draw_front(const struct dg_dsmc *d, int p, struct pair_bufs *B, uint64_t n0,
+                       int len, int prefetch) {
   struct dg_rng rng = rng_of(d);
   uint64_t idx = (uint64_t)p << 40 | n0;
-  uint32_t **w = th->w;
+  uint32_t **w = B->w;
   dg_rng_fill(&rng, idx, len, 0, DG_RNG_CAND, w[0], w[1], w[2], w[3]);
   dg_rng_fill(&rng, idx, len, 1, DG_RNG_CAND, w[4], w[5], w[6], w[7]);
   int K = d->K;
   draw_pairs(d->ptop + (size_t)p * K * L, d->partner, K, d->pcap, d->phi, d->plo, d->capP,
-             (int)pk_index(d, p, 0), w[0], w[1], w[2], w[3], w[4], w[5], th->code, th->ck,
-             th->cx, th->cy, len);
-  /* the grains are the misses of a draw: ask for them all now, before the other numbers */
-  for (int c = 0; c < len; c++) {
-    __builtin_prefetch(d->g + th->cx[c]);
-    __builtin_prefetch(d->g + th->cy[c]);
-  }
+             (int)pk_index(d, p, 0), w[0], w[1], w[2], w[3], w[4], w[5], B->code, B->ck,
+             B->cx, B->cy, len);
+  if (prefetch)
+    for (int c = 0; c < len; c++) {
+      __builtin_prefetch(d->g + B->cx[c]);
+      __builtin_prefetch(d->g + B->cy[c]);
+    }
+}
+static void draw_back(const struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, uint64_t n0,
+                      int len) {
+  struct dg_rng rng = rng_of(d);
+  uint64_t idx = (uint64_t)p << 40 | n0;
+  uint32_t **w = th->w;
   dg_rng_fill(&rng, idx, len, 3, DG_RNG_CAND, w[12], w[13], w[14], w[15]);
   if (d->thermostat == DG_THERMO_EXACT) {
     dg_rng_fill(&rng, idx, len, 2, DG_RNG_CAND, w[8], w[9], w[10], w[11]);
@@ -1102,27 +1124,47 @@ static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
   int staged = !d->opt.unstaged;
   double tk = ceil((double)P->N * d->h);
   uint64_t target = tk < 1 ? 1 : (uint64_t)tk;
+  int ahead = 0; /* th->ahead holds the front of the draw from candidate P->n on */
   while (P->R > 0) {
     double room = floor((t_stop - P->t0) * P->R) - (double)(P->n - P->n0);
     if (room < 1) break;
     int len = room < CH ? (int)room : CH;
-    draw(d, p, th, P->n, len);
+    if (ahead) {
+      struct pair_bufs t = th->pr;
+      th->pr = th->ahead, th->ahead = t;
+    } else {
+      draw_front(d, p, &th->pr, P->n, len, 1);
+    }
+    draw_back(d, p, th, P->n, len);
     if (exact) draw_times(P->t0, P->R, P->n + 1 - P->n0, d->t_base, d->inv_tick, th->now, len);
     if (staged) stage(d, p, th, len);
+    /* the front of the next draw, so that its grains arrive while this one is committed; it
+     * holds unless the commit stops early (a new table or clock anchor, a thermostat step) */
+    ahead = room - len >= 1;
+    int alen = !ahead ? 0 : room - len < CH ? (int)(room - len) : CH;
+    if (ahead) draw_front(d, p, &th->ahead, P->n + (uint64_t)len, alen, 0);
     memset(th->dirty, 0, DIRTY_BITS / 8);
     const struct stage_io io = stage_io_of(d, p, th);
     for (int c = 0; c < len; c++) {
+      /* the next draw's grains, one candidate per commit: a burst of prefetches overflows
+       * the miss queue, which drops them */
+      if (c < alen) {
+        __builtin_prefetch(d->g + th->ahead.cx[c]);
+        __builtin_prefetch(d->g + th->ahead.cy[c]);
+      }
       P->n++;
       P->st.candidates++;
-      if (!staged || dirty_test(th->dirty, th->cx[c]) || dirty_test(th->dirty, th->cy[c]))
+      if (!staged || dirty_test(th->dirty, th->pr.cx[c]) || dirty_test(th->dirty, th->pr.cy[c]))
         stage_one(io, c, paper, exact, 1);
       int rebuild = commit(d, p, th, c);
       if (kicking && P->acc_kick >= target) {
         part_kick(d, p, cand_time(P, P->n), th);
+        ahead = 0;
         break;
       }
       if (rebuild) {
         part_rebuild(d, p, th);
+        ahead = 0;
         break;
       }
     }
