@@ -1140,7 +1140,7 @@ static void part_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
     if (staged) stage(d, p, th, len);
     /* the front of the next draw, so that its grains arrive while this one is committed; it
      * holds unless the commit stops early (a new table or clock anchor, a thermostat step) */
-    ahead = room - len >= 1;
+    ahead = staged && room - len >= 1; /* (the reference, unstaged, draws no front ahead) */
     int alen = !ahead ? 0 : room - len < CH ? (int)(room - len) : CH;
     if (ahead) draw_front(d, p, &th->ahead, P->n + (uint64_t)len, alen, 0);
     memset(th->dirty, 0, DIRTY_BITS / 8);

@@ -65,8 +65,9 @@ struct dg_dsmc_opts {
   int partitions;     /* sub-systems, a power of two (0: from N, as above) */
   float margin;       /* thermostat margin mu in units of its drift over a collision time
                          (0: the default, 2; negative: no margin) */
-  int unstaged;       /* 1: stage each candidate alone, just before its commit (the
-                         reference the vectorised stage pass of dsmc.c must equal) */
+  int unstaged;       /* 1: stage each candidate alone, just before its commit, and draw
+                         no pairs ahead (the reference the vectorised stage pass and the
+                         draws ahead of dsmc.c must equal) */
 };
 
 /* Counters of a run (cumulative, restored by a restart). */
