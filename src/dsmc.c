@@ -787,7 +787,7 @@ struct stage_io {
   const uint32_t *code, *cx, *cy, *ck, *wu, *wc, *wa; /* candidates; words: u, cos, azimuth */
   const uint32_t *now;
   const float *z[6];
-  const uint32_t *pb, *phi;
+  const uint32_t *pb;
   const float *pU, *gtick, *tgm;
   const struct dg_grain *g;      /* (staging alone) */
   const float *gv[6];            /* (the stage pass) the grains, loaded (load_grains) */
@@ -800,7 +800,7 @@ static struct stage_io stage_io_of(const struct dg_dsmc *d, int p, struct dg_dsm
   struct stage_io s = {th->pr.code, th->pr.cx, th->pr.cy, th->pr.ck, th->pr.w[6], th->w[14],
                        th->pr.w[7], th->now,
                        {th->z[0], th->z[1], th->z[2], th->z[3], th->z[4], th->z[5]},
-                       d->pb, d->phi, d->pU, d->gtick, d->tgm, d->g,
+                       d->pb, d->pU, d->gtick, d->tgm, d->g,
                        {th->gv[0], th->gv[1], th->gv[2], th->gv[3], th->gv[4], th->gv[5]},
                        {th->gt[0], th->gt[1]}, (uint32_t)pk_index(d, p, 0),
                        {th->sv[0], th->sv[1], th->sv[2], th->sv[3], th->sv[4], th->sv[5],
@@ -819,7 +819,7 @@ static inline __attribute__((always_inline)) void stage_one(const struct stage_i
   uint32_t x = s.cx[c], y = s.cy[c];
   int code = (int)s.code[c], k = (int)s.ck[c], i = code / L, l = code % L;
   int pi = (int)s.pK + i, pk = (int)s.pK + k;
-  int null = (x < s.pb[pi * L + l]) | (y >= s.phi[pk]) | (x == y);
+  int null = (x < s.pb[pi * L + l]) | (x == y); /* (a slot past the partner's grains is x) */
   y = null ? x : y;
   int ca = class_at(s.pb, pi * L, x), cb = class_at(s.pb, pk * L, y);
   float vs = s.pU[pi * L + ca] + s.pU[pk * L + cb], u = dg_u01f(s.wu[c]) * vs;
@@ -882,8 +882,7 @@ static inline __attribute__((always_inline)) void stage_range(const struct stage
   for (int c = 0; c < len; c++) stage_one(s, c, paper, exact, 0);
 }
 /* The grains of candidates 0 .. len-1 of a draw, carrier (a) and partner (b), into
- * structure-of-arrays form: v in gv[0..2] (a) and gv[3..5] (b), the time stamps in gt. A
- * null candidate's partner slot may lie past its species' grains but not past the store.
+ * structure-of-arrays form: v in gv[0..2] (a) and gv[3..5] (b), the time stamps in gt.
  * With AVX-512: four 16-byte grains to a register and a 4 x 4 transpose, a quarter of the
  * work of the hardware gathers that the stage pass would otherwise make of these loads. */
 static void load_grains_scalar(const struct dg_grain *g, const uint32_t *cx, const uint32_t *cy,
@@ -1036,7 +1035,11 @@ static void draw_pairs(const struct dg_alias_entry *restrict top,
     uint32_t k = w4[c] < partner[b].thresh ? partner[b].self : partner[b].alias;
     code[c] = cd, ck[c] = k;
     cx[c] = phi[pi] - cap + dg_uint_below(w2[c], cap);
-    cy[c] = plo[pK + (int)k] + dg_uint_below(w5[c], capP[k]);
+    /* a partner slot past the species' grains in this sub-system is a null candidate: it
+     * becomes the carrier's (null as well), so that no grain of another sub-system, which
+     * another thread may be writing, is ever read */
+    uint32_t y = plo[pK + (int)k] + dg_uint_below(w5[c], capP[k]);
+    cy[c] = y < phi[pK + (int)k] ? y : cx[c];
   }
 }
 
