@@ -35,10 +35,6 @@
 
 #include "dsmc.h"
 #include "rng.h"
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
-#include <immintrin.h>
-#define DG_AVX512_INTRINSICS 1
-#endif
 
 #define L DG_DSMC_LEVELS
 #define CH 256                  /* candidates drawn at a time */
@@ -655,7 +651,7 @@ double dg_dsmc_bytes(const struct dg_dsmc *d) {
   b += d->P * (sizeof *d->part + 8.0 * d->K + KL * (16.0 + sizeof *d->ptop));
   if (d->sqrt_akappa) b += 4.0 * d->K * d->K;
   if (d->coll_pairs) b += 8.0 * d->K * d->K * (1 + d->threads);
-  b += d->threads * (CH * (4.0 * 54 + 3) + DIRTY_BITS / 8 + KL * 16.0 + 8.0 * d->K);
+  b += d->threads * (CH * (4.0 * 56 + 3) + DIRTY_BITS / 8 + KL * 16.0 + 8.0 * d->K);
   b += d->nchunk * (4 + 8 + 24.0);
   uint32_t longest = 0;
   for (int j = 0; j < d->K; j++) longest = d->capP[j] > longest ? d->capP[j] : longest;
@@ -893,7 +889,7 @@ static void load_grains_scalar(const struct dg_grain *g, const uint32_t *cx, con
     gt[0][c] = A->tick, gt[1][c] = B->tick;
   }
 }
-#ifdef DG_AVX512_INTRINSICS
+#ifdef DG_AVX512
 __attribute__((target("avx512f"))) static void load16(const struct dg_grain *g,
                                                       const uint32_t *ix, float *v0, float *v1,
                                                       float *v2, uint32_t *t) {
@@ -917,7 +913,7 @@ __attribute__((target("avx512f"))) static void load16(const struct dg_grain *g,
 static void load_grains(const struct dg_grain *g, const uint32_t *cx, const uint32_t *cy,
                         int len, float *const gv[6], uint32_t *const gt[2]) {
   int c = 0;
-#ifdef DG_AVX512_INTRINSICS
+#ifdef DG_AVX512
   if (__builtin_cpu_supports("avx512f"))
     for (; c + 16 <= len; c += 16) {
       load16(g, cx + c, gv[0] + c, gv[1] + c, gv[2] + c, gt[0] + c);

@@ -27,9 +27,7 @@ static inline void philox_one(uint32_t key0, uint32_t key1, uint64_t idx, uint32
   o[0] = c0, o[1] = c1, o[2] = c2, o[3] = c3;
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
-#include <immintrin.h>
-#define PHILOX_AVX512 1
+#ifdef DG_AVX512
 /* The high and low words of m a for 16 lanes: vpmuludq multiplies the even 32-bit lanes, so
  * the odd ones are shifted down first. (The vectoriser's own form of the loop below widens
  * every lane to 64 bits, and ran at half this speed.) */
@@ -91,7 +89,7 @@ void dg_rng_fill(const struct dg_rng *r, uint64_t index0, int n, uint32_t sub, u
                  uint32_t *restrict o3) {
   const uint32_t key0 = r->key.v[0], key1 = r->key.v[1];
   int i0 = 0;
-#ifdef PHILOX_AVX512
+#ifdef DG_AVX512
   if (__builtin_cpu_supports("avx512f")) {
     fill16(key0, key1, index0, n / 16, sub, purpose, o0, o1, o2, o3);
     i0 = n / 16 * 16;

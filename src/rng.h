@@ -31,6 +31,12 @@ struct dg_rng { philox4x32_key_t key; };
 #else
 #define DG_CLONES
 #endif
+/* Hand-written AVX-512 forms (rng.c, dsmc.c), taken where __builtin_cpu_supports("avx512f")
+ * says so; not under the sanitizer, whose build thus runs the portable forms. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__)
+#include <immintrin.h>
+#define DG_AVX512 1
+#endif
 
 static inline void dg_rng_init(struct dg_rng *r, unsigned long seed) {
   r->key.v[0] = (uint32_t)seed;
