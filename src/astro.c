@@ -8,6 +8,7 @@
  * (docs/corrections.md §2) set on the restitution model for each diameter.
  */
 #include "astro.h"
+#include "disk.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -84,33 +85,32 @@ static void ctx_free(struct astro_ctx *c) {
   dg_mixture_free(&c->mx);
 }
 
-/* The relative size distribution n_k/n_1 of [mixture]. Power and flat laws are written out
- * here; a list goes through dg_mixture_create (the only place that reads list files). */
-static int ctx_shape(struct astro_ctx *c) {
-  const struct dg_mixture_params *mp = &c->s->mixture;
+int dg_kmer_weights(const struct dg_scene *s, int *K, double **w, double *sum_wk) {
+  const struct dg_mixture_params *mp = &s->mixture;
+  *w = NULL;
   if (mp->distribution == DG_DIST_LIST) {
     struct dg_mixture mx; /* only the densities are used: any gas will do */
     int st = dg_mixture_create(&mx, mp, &(const struct dg_gas_params){.T_g = 1.0});
     if (st) return st;
     if (!(mx.n[0] > 0)) {
       dg_mixture_free(&mx);
-      return dg_error_set(DG_EINPUT, "%s: mixture.list: estimate needs n_1 > 0 (k = 1 row)",
-                          c->s->path);
+      return dg_error_set(DG_EINPUT, "%s: mixture.list: needs n_1 > 0 (k = 1 row)", s->path);
     }
-    c->K = mx.K;
-    c->w = malloc((size_t)c->K * sizeof *c->w);
-    if (!c->w) { dg_mixture_free(&mx); return dg_error_set(DG_EFAIL, "estimate: out of memory"); }
-    for (int j = 0; j < c->K; j++) c->w[j] = mx.n[j] / mx.n[0];
+    *K = mx.K;
+    if (!(*w = malloc((size_t)*K * sizeof **w))) {
+      dg_mixture_free(&mx);
+      return dg_error_set(DG_EFAIL, "out of memory");
+    }
+    for (int j = 0; j < *K; j++) (*w)[j] = mx.n[j] / mx.n[0];
     dg_mixture_free(&mx);
   } else {
-    c->K = mp->kmax > 0 ? mp->kmax : 1; /* not given: grains of one size, as Sec. IV */
-    c->w = malloc((size_t)c->K * sizeof *c->w);
-    if (!c->w) return dg_error_set(DG_EFAIL, "estimate: out of memory");
-    for (int j = 0; j < c->K; j++)
-      c->w[j] = mp->distribution == DG_DIST_FLAT ? 1.0 : pow(j + 1.0, -mp->theta);
+    *K = mp->kmax > 0 ? mp->kmax : 1; /* not given: grains of one size, as Sec. IV */
+    if (!(*w = malloc((size_t)*K * sizeof **w))) return dg_error_set(DG_EFAIL, "out of memory");
+    for (int j = 0; j < *K; j++)
+      (*w)[j] = mp->distribution == DG_DIST_FLAT ? 1.0 : pow(j + 1.0, -mp->theta);
   }
-  c->sum_wk = 0;
-  for (int j = 0; j < c->K; j++) c->sum_wk += c->w[j] * (j + 1.0);
+  *sum_wk = 0;
+  for (int j = 0; j < *K; j++) *sum_wk += (*w)[j] * (j + 1.0);
   return DG_OK;
 }
 
@@ -132,19 +132,13 @@ static int ctx_init(struct astro_ctx *c, const struct dg_scene *s, double *H_m) 
     return dg_error_set(DG_EINPUT,
                         "%s: material.A_s: viscoelastic collisions need the viscous constant A > 0 "
                         "[s]", s->path);
-  int st = ctx_shape(c);
+  int st = dg_kmer_weights(s, &c->K, &c->w, &c->sum_wk);
   if (st) return st;
   st = dg_restitution_create(&c->r, &s->collisions);
   if (st) return st;
   c->have_r = 1;
-  size_t n = (size_t)c->K;
-  c->mx.K = c->K;
-  c->mx.n = malloc(n * sizeof(double));
-  c->mx.m = malloc(n * sizeof(double));
-  c->mx.sigma = malloc(n * sizeof(double));
-  c->mx.gamma = malloc(n * sizeof(double));
-  if (!c->mx.n || !c->mx.m || !c->mx.sigma || !c->mx.gamma)
-    return dg_error_set(DG_EFAIL, "estimate: out of memory");
+  if ((st = dg_mixture_alloc(&c->mx, c->K))) return st;
+  dg_mixture_kmer_shape(&c->mx);
   return DG_OK;
 }
 
@@ -186,13 +180,8 @@ static int ctx_T1(struct astro_ctx *c, double sigma, double *T1, double *b, doub
     *T1 = *B * c->kTg;
     return DG_OK;
   }
-  /* Viscoelastic: EqT1 with b = b(T_1).
-   * kappa_11 = (3/2)^(3/2) Y sqrt(R_eff)/((1 - nu^2) m_eff), R_eff = sigma/4, m_eff = m1/2
-   * (docs/corrections.md §2); A kappa_11^(2/5) carries units (s/m)^(1/5), and v0^(1/5) makes it
-   * the reduced akappa of this diameter. */
-  const struct dg_material_params *mt = &c->s->material;
-  double kappa = pow(1.5, 1.5) * mt->Y_Pa * sqrt(0.25 * sigma) / ((1.0 - mt->nu * mt->nu) * 0.5 * m1);
-  c->r.akappa = mt->A_s * pow(kappa, 0.4) * pow(v0, 0.2);
+  /* Viscoelastic: EqT1 with b = b(T_1), the reduced akappa of this diameter. */
+  c->r.akappa = dg_disk_akappa(&c->s->material, sigma, m1, v0);
   double T1r;
   int st = dg_steady_single(&c->mx, &c->r, &T1r);
   if (st) return st;

@@ -54,7 +54,7 @@ static int write_h5(const char *path, const struct dg_scene *s, const struct dg_
     if (which && !s->output.a2) break;
     for (int i = 0; i < ns; i++)
       for (int c = 0; c < ncol; c++) v[(size_t)i * ncol + c] = src[(size_t)i * res->K + sp[c] - 1];
-    st = dg_h5_observable(h, which ? "a2" : "temperature", ns, time, ncol, sp, v);
+    st = dg_h5_observable(h, which ? "a2" : "temperature", ns, time, ncol, sp, v, NULL);
   }
   if (!st && d->coll_pairs) {
     /* collisions by species pair i <= k: one row at t_end, columns coded i * 65536 + k */
@@ -65,7 +65,7 @@ static int write_h5(const char *path, const struct dg_scene *s, const struct dg_
       for (int i = 0; i < d->K; i++)
         for (int k = i; k < d->K; k++, c++)
           code[c] = (i + 1) * 65536 + k + 1, cnt[c] = (double)d->coll_pairs[(size_t)i * d->K + k];
-      st = dg_h5_observable(h, "collisions_by_pair", 1, &te, np, code, cnt);
+      st = dg_h5_observable(h, "collisions_by_pair", 1, &te, np, code, cnt, NULL);
     }
     free(code), free(cnt);
   }

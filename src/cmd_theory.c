@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "commands.h"
+#include "disk.h"
 #include "engine.h"
 
 static double wall(void) {
@@ -14,13 +15,47 @@ static double wall(void) {
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* The mixture and restitution model of a theory scene. */
-static int build(const struct dg_scene *s, struct dg_mixture *mx, struct dg_restitution *r) {
-  int st = dg_mixture_create(mx, &s->mixture, &s->gas);
-  if (st) return st;
-  if ((st = dg_scene_species_check(s, mx->K)) || (st = dg_restitution_create(r, &s->collisions)))
-    dg_mixture_free(mx);
+/* What a theory scene gives the solvers: the mixture and restitution model in reduced units,
+ * the scene as they read it (disk units: times and temperatures converted, dg_disk_scene),
+ * and for a disk scene its bins in SI. */
+struct theory {
+  struct dg_mixture mx;
+  struct dg_restitution r;
+  int disk;               /* 1: a disk scene, d holds its bins */
+  struct dg_disk d;
+  struct dg_scene rs;
+};
+
+static int build(const struct dg_scene *s, struct theory *t) {
+  int st;
+  memset(t, 0, sizeof *t);
+  if ((t->disk = dg_disk_mode(s))) {
+    if ((st = dg_disk_create(&t->d, s))) return st;
+    if ((st = dg_disk_mixture(&t->d, s, &t->mx, &t->r))) {
+      dg_disk_free(&t->d);
+      return st;
+    }
+    dg_disk_scene(s, &t->d, &t->rs);
+  } else {
+    if ((st = dg_mixture_create(&t->mx, &s->mixture, &s->gas))) return st;
+    if ((st = dg_restitution_create(&t->r, &s->collisions))) {
+      dg_mixture_free(&t->mx);
+      return st;
+    }
+    t->rs = *s;
+  }
+  if ((st = dg_scene_species_check(s, t->mx.K))) {
+    dg_restitution_free(&t->r);
+    dg_mixture_free(&t->mx);
+    dg_disk_free(&t->d);
+  }
   return st;
+}
+
+static void theory_free(struct theory *t) {
+  dg_restitution_free(&t->r);
+  dg_mixture_free(&t->mx);
+  dg_disk_free(&t->d);
 }
 
 /* Eq. epsx as a series holds for s <= r->s_valid. s at the thermal normal speed of a monomer
@@ -47,11 +82,26 @@ static void steady_progress(int iterations, double residual, double wall_s) {
           residual, wall_s);
 }
 
-int dg_engine_steady(const struct dg_scene *s, struct dg_record *rec) {
-  struct dg_mixture mx;
-  struct dg_restitution r;
-  int st = build(s, &mx, &r);
+/* Disk units: the table of bins in SI, k sigma_m m_kg n_m3 T_K T_over_T_g tau_s, with
+ * tau_k = 1/(2 gamma_k) the relaxation time of bin k in the gas alone. */
+static void disk_table(struct dg_record *rec, const struct theory *t, const double *T) {
+  static const char *const cols[] = {"k", "sigma_m", "m_kg", "n_m3", "T_K", "T_over_T_g",
+                                     "tau_s"};
+  for (size_t c = 0; c < sizeof cols / sizeof *cols; c++) dg_record_column(rec, cols[c], "%.17g", 0);
+  const struct dg_disk *d = &t->d;
+  for (int k = 0; k < t->mx.K; k++)
+    if (dg_scene_species_selected(rec->scene, k + 1))
+      dg_record_row(rec, (double[]){k + 1, d->sigma_m[k], d->m_kg[k], d->n_m3[k],
+                                    T[k] * d->T_g_K, T[k], 0.5 / t->mx.gamma[k] * d->time_s});
+}
+
+int dg_engine_steady(const struct dg_scene *s0, struct dg_record *rec) {
+  static _Thread_local struct theory t;
+  int st = build(s0, &t);
   if (st) return st;
+  const struct dg_scene *s = &t.rs;
+  struct dg_mixture mx = t.mx;
+  struct dg_restitution r = t.r;
   double *T = NULL, residual = NAN, t0 = wall(), T1s = NAN;
   int iterations = 0;
   /* viscoelastic: b depends on T1, so the cubic is evaluated with b(T1) of EqT1's root */
@@ -78,6 +128,7 @@ int dg_engine_steady(const struct dg_scene *s, struct dg_record *rec) {
   double t2 = wall();
   dg_record_text(rec, "restitution", r.name);
   dg_record_num(rec, "K", mx.K);
+  if (t.disk) dg_disk_record_units(rec, &t.d);
   dg_record_num(rec, "T_g", mx.T_g);
   dg_record_num(rec, "gamma_1", mx.gamma[0]);
   warn_validity(rec, &mx, &r, s->output.full ? T[0] : T1s);
@@ -97,6 +148,11 @@ int dg_engine_steady(const struct dg_scene *s, struct dg_record *rec) {
     dg_record_num(rec, "residual", residual);
     dg_record_num(rec, "T1_full", T[0]);
     dg_record_num(rec, "wall_full_s", t2 - t1);
+    if (t.disk) {
+      dg_record_num(rec, "T1_K", T[0] * t.d.T_g_K);
+      disk_table(rec, &t, T);
+      goto done;
+    }
     dg_record_column(rec, "k", "%.17g", 0);
     dg_record_column(rec, "n_k", "%.17g", 0);
     dg_record_column(rec, "T_k", "%.17g", 0);
@@ -107,8 +163,7 @@ int dg_engine_steady(const struct dg_scene *s, struct dg_record *rec) {
   }
 done:
   free(T);
-  dg_restitution_free(&r);
-  dg_mixture_free(&mx);
+  theory_free(&t);
   return st;
 }
 
@@ -120,15 +175,18 @@ static void evolve_progress(double t, double t_end, unsigned long steps, double 
           100 * t / t_end, steps, wall_s);
 }
 
-int dg_engine_evolve(const struct dg_scene *s, struct dg_record *rec) {
-  if (dg_stepper_implicit(s->evolve.stepper) < 0)
+int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
+  if (dg_stepper_implicit(s0->evolve.stepper) < 0)
     return dg_error_set(DG_EINPUT, "%s: unknown stepper '%s' (auto rk8pd rkf45 rkck rk4 "
-                        "msadams rk2imp rk4imp bsimp msbdf)", dg_scene_where(s, "evolve.stepper"),
-                        s->evolve.stepper);
-  struct dg_mixture mx;
-  struct dg_restitution r;
-  int st = build(s, &mx, &r);
+                        "msadams rk2imp rk4imp bsimp msbdf)", dg_scene_where(s0, "evolve.stepper"),
+                        s0->evolve.stepper);
+  static _Thread_local struct theory th;
+  int st = build(s0, &th);
   if (st) return st;
+  const struct dg_scene *s = &th.rs;
+  struct dg_mixture mx = th.mx;
+  struct dg_restitution r = th.r;
+  double tu = th.disk ? th.d.time_s : 1, Tu = th.disk ? th.d.T_g_K : 1; /* SI columns */
   int nt = s->evolve.samples, done = 0, nsel = 0, *sel = NULL;
   unsigned long steps = 0;
   double *t = malloc(nt * sizeof *t), *T = malloc((size_t)nt * mx.K * sizeof *T);
@@ -156,26 +214,30 @@ int dg_engine_evolve(const struct dg_scene *s, struct dg_record *rec) {
   dg_record_text(rec, "restitution", r.name);
   dg_record_text(rec, "stepper", stepper);
   dg_record_num(rec, "steps", (double)steps);
-  dg_record_num(rec, "t_stop", t[done - 1]);
+  if (th.disk) {
+    dg_disk_record_units(rec, &th.d);
+    dg_record_num(rec, "t_stop_s", t[done - 1] * tu);
+  } else {
+    dg_record_num(rec, "t_stop", t[done - 1]);
+  }
   dg_record_num(rec, "wall_s", t1 - t0);
   double T1max = 0;
   for (int j = 0; j < done; j++) T1max = fmax(T1max, T[(size_t)j * mx.K]);
   warn_validity(rec, &mx, &r, T1max);
-  dg_record_column(rec, "t", "%.17g", 0);
+  dg_record_column(rec, th.disk ? "t_s" : "t", "%.17g", 0);
   for (int c = 0; c < nsel; c++) {
     char name[32];
-    snprintf(name, sizeof name, "T_%d", sel[c] + 1);
+    snprintf(name, sizeof name, th.disk ? "T_%d_K" : "T_%d", sel[c] + 1);
     dg_record_column(rec, name, "%.17g", sel[c] + 1);
   }
   for (int j = 0; j < done; j++) {
-    row[0] = t[j];
-    for (int c = 0; c < nsel; c++) row[1 + c] = T[(size_t)j * mx.K + sel[c]];
+    row[0] = t[j] * tu;
+    for (int c = 0; c < nsel; c++) row[1 + c] = T[(size_t)j * mx.K + sel[c]] * Tu;
     dg_record_row(rec, row);
   }
 done:
   free(t), free(T), free(sel), free(row);
-  dg_restitution_free(&r);
-  dg_mixture_free(&mx);
+  theory_free(&th);
   return st;
 }
 
@@ -198,7 +260,9 @@ static int write_temperature_h5(const char *path, const struct dg_record *rec) {
     if (rec->col[c].species > 0) ks[q++] = rec->col[c].species;
   struct dg_h5 *h;
   if (!st && !(st = dg_h5_open(&h, path, rec->command, rec->scene))) {
-    if (!(st = dg_h5_observable(h, "temperature", (int)nt, time, ncol, ks, v)))
+    static const char *const si[] = {"s", "K"};
+    int disk = rec->ncol > 0 && !strcmp(rec->col[0].name, "t_s");
+    if (!(st = dg_h5_observable(h, "temperature", (int)nt, time, ncol, ks, v, disk ? si : NULL)))
       for (int i = 0; i < rec->nscalar; i++)
         if (!strcmp(rec->scalar[i].name, "steps"))
           st = dg_h5_attr_double(h, "steps", rec->scalar[i].v);

@@ -47,21 +47,13 @@ static inline double pair_Q(const struct dg_restitution *r, double pre, double m
   return Q;
 }
 
-/* G = (f(k,i)/sqrt 2)^4 = (k+i)^4 / (4 (k i)^(10/3) (k^(1/3) + i^(1/3))^2), Eq. kappa as
- * corrected in docs/corrections.md §2; ck = k^(1/3), pk = k^(10/3). */
-static inline double pair_G(double k, double i, double ck, double ci, double pk, double pi) {
-  double u = (k + i) * (k + i), c = ck + ci;
-  return u * u / (4 * pk * pi * c * c);
-}
-
 double dg_cooling_Q(const struct dg_mixture *mx, const struct dg_restitution *r, int k, int i,
                     double Tk, double Ti, double dQ[2]) {
   int a = k - 1, b = i - 1;
   double sig = 0.5 * (mx->sigma[a] + mx->sigma[b]);
   double mk = mx->m[a], mi = mx->m[b], mu = mi / (mi + mk), meff = mk * mi / (mk + mi);
   double pre = DG_C_XI * mx->n[b] * sig * sig * mu;
-  double dk, di, ck = cbrt(k), ci = cbrt(i);
-  double G = pair_G(k, i, ck, ci, pow(ck, 10), pow(ci, 10));
+  double dk, di, G = dg_mixture_pair_G(mx, a, b);
   double Q = pair_Q(r, pre, meff, mk, mi, sqrt(r->akappa), G, Tk, Ti, &dk, &di);
   if (dQ) dQ[0] = dk, dQ[1] = di;
   return Q;
@@ -73,19 +65,16 @@ double dg_cooling_Q(const struct dg_mixture *mx, const struct dg_restitution *r,
 void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, const double *T,
                 double *dTdt, double *J) {
   int K = mx->K;
-  double sak = sqrt(r->akappa), *w = malloc(4 * (size_t)K * sizeof *w);
-  double *c = w, *p = w + K, *a = w + 2 * K, *sum = w + 3 * K;
-  for (int k = 0; k < K; k++) {
-    c[k] = cbrt(k + 1.0), p[k] = pow(c[k], 10), a[k] = T[k] / mx->m[k], sum[k] = 0;
-  }
+  double sak = sqrt(r->akappa), *w = malloc(2 * (size_t)K * sizeof *w);
+  double *a = w, *sum = w + K;
+  for (int k = 0; k < K; k++) a[k] = T[k] / mx->m[k], sum[k] = 0;
   if (J) memset(J, 0, (size_t)K * K * sizeof *J);
   double F[2] = {1 + r->epsilon, (1 + r->epsilon) * (1 + r->epsilon)}, dF[2] = {0, 0};
   for (int k = 0; k < K; k++) {
     for (int i = k; i < K; i++) {
       double s2 = a[k] + a[i], s = sqrt(s2), q = 0;
       if (r->varies) {
-        q = sak > 0 ? sak * exp(0.05 * log(pair_G(k + 1, i + 1, c[k], c[i], p[k], p[i]) * 2 * s2))
-                    : 0;
+        q = sak > 0 ? sak * exp(0.05 * log(dg_mixture_pair_G(mx, k, i) * 2 * s2)) : 0;
         r->moments(r, q, F, dF);
       }
       dg_cooling_pair(mx, k, i, s, s2, F, dF, q / (20 * s2), T, &sum[k], &sum[i], J);

@@ -248,7 +248,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   if (d->sqrt_akappa)
     for (int i = 0; i < K; i++)
       for (int k = 0; k < K; k++)
-        d->sqrt_akappa[(size_t)i * K + k] = (float)sqrt(dg_akappa_pair(r->akappa, i + 1, k + 1));
+        d->sqrt_akappa[(size_t)i * K + k] = (float)sqrt(dg_akappa_pair(mx, r->akappa, i, k));
   int st = threads_alloc(d);
   if (!st) st = chunks_build(d);
   if (!st) st = dg_dsmc_subs_build(d);

@@ -56,7 +56,8 @@ int dg_number_parse(const char *text, double *v, char *why, size_t nwhy);
 #define DG_MAX_SPECIES 100000
 #define DG_MAX_JACOBIAN_BYTES 4e9  /* dense K x K Jacobians above this are refused */
 
-enum dg_distribution { DG_DIST_POWER, DG_DIST_FLAT, DG_DIST_LIST };
+enum dg_distribution { DG_DIST_POWER, DG_DIST_FLAT, DG_DIST_LIST, DG_DIST_SIZE_POWER,
+                       DG_DIST_SIZE_LIST };
 enum dg_eps_model { DG_EPS_CONSTANT, DG_EPS_VISCOELASTIC };
 enum dg_visco_form { DG_VISCO_SERIES, DG_VISCO_EXACT };
 enum dg_thermostat { DG_THERMO_EXACT, DG_THERMO_PAPER, DG_THERMO_GAUSSIAN };
@@ -70,17 +71,24 @@ struct dg_output_params {
   char species[256];     /* species in tables: "all" or a list of k and ranges "1-10,20" */
   int a2;                /* dsmc: write the Sonine coefficient a2 per species (default 1) */
   int pair_counts;       /* dsmc: write collision counts by species pair (default 0) */
+  int pairs;             /* disk units: the sticking matrix as long-form rows (default 0) */
 };
 
-/* [mixture] Species k = 1..K, m_k = k m1, sigma_k = sigma1 k^(1/3). */
+/* [mixture] k-mers: species k = 1..K, m_k = k m1, sigma_k = sigma1 k^(1/3) (power, flat,
+ * list). Size bins in SI (size_power, size_list; disk.h): grains of any diameter and mass. */
 struct dg_mixture_params {
-  int distribution;      /* power (n_k = n1 k^-theta), flat (n_k = n1, k <= kmax), list */
+  int distribution;      /* power (n_k = n1 k^-theta), flat (n_k = n1, k <= kmax), list;
+                            size_power (dn/dsigma ~ sigma^-q in bins), size_list (file) */
   double theta;          /* power-law exponent (default 3) */
   int kmax;              /* largest species K (required unless distribution = list) */
   double n1;             /* number density of monomers, reduced units (default 1) */
   double m1;             /* monomer mass (default 1) */
   double sigma1;         /* monomer diameter (default 1) */
-  char list[DG_PATH_MAX];/* for distribution = list: file of "k n_k" rows, relative to scene */
+  char list[DG_PATH_MAX];/* list: file of "k n_k" rows; size_list: "sigma_m n" rows
+                            (path relative to the scene) */
+  double sigma_min_m, sigma_max_m; /* size_power: range of grain diameters [m] */
+  int bins;              /* size_power: logarithmic bins of diameter */
+  double q;              /* size_power: dn/dsigma ~ sigma^-q (MRN: 3.5) */
   /* Not keys: filled by dg_scene_load for a list, so that the mixture needs no scene. */
   char list_path[2 * DG_PATH_MAX]; /* mixture.list as a path from the working folder */
   char list_where[DG_PATH_MAX + 128]; /* "file:line: mixture.list", for messages */
@@ -141,7 +149,8 @@ struct dg_dsmc_params {
   double h;              /* paper/gaussian: thermostat step = time of N h collisions (0.1) */
   unsigned long seed;    /* random seed (default 1) */
   int threads;           /* worker threads (default 2) */
-  double T0;             /* initial temperature (default 1) */
+  double T0;             /* initial temperature (default 1; disk units: K, default T_g) */
+  double min_grains;     /* disk units: bins with fewer grains are left out (default 100) */
 };
 
 /* [disk] and [material]: the SI estimator (astro.h). */
@@ -187,6 +196,10 @@ struct dg_scene {
 /* Fail with "file:line: section.key: required by this command" unless the key was given. */
 int dg_scene_require_theory(const struct dg_scene *s); /* kmax, T_g, epsilon or akappa */
 int dg_scene_require(const struct dg_scene *s, const char *section_dot_key);
+/* Was the key given (file or command line), not left at its default? */
+int dg_scene_given(const struct dg_scene *s, const char *section_dot_key);
+/* The first key of [section] that was given, as "section.key", or NULL. */
+const char *dg_scene_given_in(const struct dg_scene *s, const char *section);
 /* "file:line: section.key" (or "file: section.key" / "command line: ...") for messages. */
 const char *dg_scene_where(const struct dg_scene *s, const char *section_dot_key);
 /* Fail with "<where the key is>: reason" (DG_EINPUT), remembering the key and the reason. */
@@ -210,20 +223,32 @@ int dg_scene_species_selected(const struct dg_scene *s, int k);
 int dg_scene_species_check(const struct dg_scene *s, int K);
 
 /* ---- mixture ---------------------------------------------------------------------------- */
-/* Species arrays, index 0..K-1 for k = 1..K (mass m[j] = k m1 with k = j+1). */
+/* Species arrays, index 0..K-1 for k = 1..K. For k-mers m[j] = k m1 with k = j+1; for size
+ * bins (disk.h) any masses and diameters, in units of the first bin's. */
 struct dg_mixture {
   int K;                 /* number of species */
   double *n;             /* number densities n_k */
-  double *m;             /* masses m_k = k m1 */
-  double *sigma;         /* diameters sigma_k = sigma1 k^(1/3) */
+  double *m;             /* masses m_k (k-mers: k m1) */
+  double *sigma;         /* diameters sigma_k (k-mers: sigma1 k^(1/3)) */
   double *gamma;         /* drag rates gamma_k = gamma_0k sqrt(T_g) */
+  /* Shape of species k against species 1, for the pair constant of Eq. kappa: x = m_k/m_1,
+   * c = sigma_k/sigma_1, p = x^4/c^2 (k-mers: k, k^(1/3), k^(10/3) = pow(c, 10)). */
+  double *x, *c, *p;
   double T_g;            /* gas temperature */
 };
 /* The species of [mixture] in the gas of [gas] (T_g and the drag; list files are read from
  * p->list_path). */
 int dg_mixture_create(struct dg_mixture *mx, const struct dg_mixture_params *p,
                       const struct dg_gas_params *g);
+/* K species with every array allocated (n, m, sigma, gamma, x, c, p; contents unset). */
+int dg_mixture_alloc(struct dg_mixture *mx, int K);
 void dg_mixture_free(struct dg_mixture *mx);
+/* The pair constant of Eq. kappa (docs/corrections.md §2): kappa_ki/kappa_11 = G^(1/4) with
+ * G = (x_k + x_i)^4 / (4 p_k p_i (c_k + c_i)^2), species indices a = k-1, b = i-1. */
+static inline double dg_mixture_pair_G(const struct dg_mixture *mx, int a, int b) {
+  double u = (mx->x[a] + mx->x[b]) * (mx->x[a] + mx->x[b]), cs = mx->c[a] + mx->c[b];
+  return u * u / (4 * mx->p[a] * mx->p[b] * cs * cs);
+}
 
 /* ---- restitution (restitution.c) ------------------------------------------------------- */
 /* eps depends on the impact through s = (A kappa_ki^(2/5))^(1/2) |v_n|^(1/10) (Eq. epsx). A
@@ -253,8 +278,9 @@ static inline double dg_restitution_eps_clamped(const struct dg_restitution *r, 
   double eps = r->eps(r, s);
   return eps < 0 ? 0 : eps > 1 ? 1 : eps;
 }
-/* A kappa_ki^(2/5) = akappa (f(k,i)/sqrt 2)^(2/5), Eq. kappa corrected (docs/corrections.md §2). */
-double dg_akappa_pair(double akappa, double k, double i);
+/* A kappa_ki^(2/5) = akappa (kappa_ki/kappa_11)^(2/5) = akappa G^(1/10) for species indices
+ * a, b of the mixture (Eq. kappa corrected, docs/corrections.md §2). */
+double dg_akappa_pair(const struct dg_mixture *mx, double akappa, int a, int b);
 
 /* ---- cooling rates (cooling.c) ---------------------------------------------------------- */
 /* Q_ki = T_k xi_ki, the rate at which collisions with species i lower T_k, at arbitrary T_k,
@@ -329,8 +355,9 @@ struct dg_h5;
 int dg_h5_open(struct dg_h5 **h, const char *path, const char *command, const struct dg_scene *s);
 int dg_h5_attr_double(struct dg_h5 *h, const char *name, double v);
 int dg_h5_attr_string(struct dg_h5 *h, const char *name, const char *v);
+/* si_units: NULL for reduced units, else the units of time and of the values ({"s", "K"}). */
 int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *time, int ncol,
-                     const int *species, const double *value);
+                     const int *species, const double *value, const char *const *si_units);
 int dg_h5_close(struct dg_h5 *h, int commit);
 /* A file with only the program and version attributes (dg_h5_open adds command and scene),
  * and 1-D datasets at `path` ("columns/T_g_K"; groups are created as needed). */

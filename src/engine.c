@@ -3,20 +3,42 @@
 #include <string.h>
 
 #include "astro.h"
+#include "disk.h"
 #include "engine.h"
+
+/* A theory scene in reduced units, or in disk units (disk.h) with its own keys; [disk] and
+ * [material] keys in a reduced scene are refused (they would be silently ignored). */
+static int require_theory(const struct dg_scene *s) {
+  if (dg_disk_mode(s)) return dg_disk_require(s);
+  const char *key = dg_scene_given_in(s, "disk");
+  if (!key) key = dg_scene_given_in(s, "material");
+  if (key)
+    return dg_scene_fail(s, key, "[disk] and [material] need grain sizes in metres "
+                         "(disk.sigma_m, or mixture.distribution = size_power or size_list; "
+                         "docs/disk.md)");
+  return dg_scene_require_theory(s);
+}
+
+static int require_evolve(const struct dg_scene *s) {
+  int st = require_theory(s);
+  if (!st && dg_disk_mode(s)) st = dg_scene_require(s, "evolve.t_end");
+  return st;
+}
 
 static int require_dsmc(const struct dg_scene *s) {
   int st = dg_scene_require(s, "dsmc.N1");
-  return st ? st : dg_scene_require_theory(s);
+  if (!st) st = require_theory(s);
+  if (!st && dg_disk_mode(s)) st = dg_scene_require(s, "dsmc.t_end");
+  return st;
 }
 
 const struct dg_engine dg_engines[] = {
     {"estimate", "disk material mixture collisions", dg_astro_require, dg_engine_estimate},
-    {"steady", "mixture collisions gas output steady", dg_scene_require_theory,
+    {"steady", "mixture collisions gas disk material output steady", require_theory,
      dg_engine_steady},
-    {"evolve", "mixture collisions gas output evolve", dg_scene_require_theory,
+    {"evolve", "mixture collisions gas disk material output evolve", require_evolve,
      dg_engine_evolve},
-    {"dsmc", "mixture,collisions,gas,dsmc,output", require_dsmc, dg_engine_dsmc},
+    {"dsmc", "mixture,collisions,gas,disk,material,dsmc,output", require_dsmc, dg_engine_dsmc},
     {NULL, NULL, NULL, NULL},
 };
 

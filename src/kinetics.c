@@ -256,11 +256,11 @@ static int ctx_init(struct ctx *c, const struct dg_mixture *mx, const struct dg_
   double ak10 = pow(r->akappa, 10);
   size_t o = 0;
   for (int k = 0; k < K; k++) {
-    double ck = cbrt(k + 1.0), pk = pow(ck, 10);
+    const double *x = mx->x, *cr = mx->c, *pr = mx->p;
     c->off[k] = o, c->Cmax[k] = 0; /* C_ki at C[off[k] + i - k] */
     for (int i = k; i < K; i++, o++) {
-      double ci = cbrt(i + 1.0), u = (k + i + 2.0) * (k + i + 2.0), cs = ck + ci;
-      c->C[o] = 2 * ak10 * u * u / (4 * pk * pow(ci, 10) * cs * cs); /* Eq. kappa, cooling.c */
+      double u = (x[k] + x[i]) * (x[k] + x[i]), cs = cr[k] + cr[i];
+      c->C[o] = 2 * ak10 * u * u / (4 * pr[k] * pr[i] * cs * cs); /* 2 akappa^10 G, Eq. kappa */
       c->Cmax[k] = fmax(c->Cmax[k], c->C[o]);
     }
   }

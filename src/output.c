@@ -189,7 +189,7 @@ static const char *column_units(const char *path) {
 }
 
 int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *time, int ncol,
-                     const int *species, const double *value) {
+                     const int *species, const double *value, const char *const *si_units) {
   char group[256];
   snprintf(group, sizeof group, "observables/%s", name);
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
@@ -199,9 +199,11 @@ int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *ti
   if (g < 0) return dg_error_set(DG_EFAIL, "HDF5: cannot create %s", group);
   hsize_t dt[1] = {(hsize_t)nt}, dv[2] = {(hsize_t)nt, (hsize_t)ncol}, ds[1] = {(hsize_t)ncol};
   herr_t e = write_dataset(g, "time", H5T_NATIVE_DOUBLE, 1, dt, time,
-                           "reduced time L sqrt(M/E) (the scene's sigma1, m1, T_g unit)");
+                           si_units ? si_units[0]
+                                    : "reduced time L sqrt(M/E) (the scene's sigma1, m1, T_g unit)");
   if (e >= 0)
-    e = write_dataset(g, "value", H5T_NATIVE_DOUBLE, 2, dv, value, observable_units(name));
+    e = write_dataset(g, "value", H5T_NATIVE_DOUBLE, 2, dv, value,
+                      si_units ? si_units[1] : observable_units(name));
   if (e >= 0 && species)
     e = write_dataset(g, "species", H5T_NATIVE_INT, 1, ds, species,
                       "1 (species k; collisions_by_pair: i 65536 + k)");

@@ -50,11 +50,10 @@ double dg_eps_series(double s) {
   return 1 + e;
 }
 
-/* Eq. kappa as corrected in docs/corrections.md §2: A kappa_ki^(2/5) = akappa (f(k,i)/sqrt 2)^(2/5),
- * f(k,i) = (k+i) / (k^(5/6) i^(5/6) sqrt(k^(1/3) + i^(1/3))), f(1,1) = sqrt 2. */
-double dg_akappa_pair(double akappa, double k, double i) {
-  double f = (k + i) / (pow(k * i, 5.0 / 6.0) * sqrt(cbrt(k) + cbrt(i)));
-  return akappa * pow(f / M_SQRT2, 0.4);
+/* Eq. kappa as corrected in docs/corrections.md §2: A kappa_ki^(2/5) = akappa G^(1/10); for
+ * k-mers G^(1/4) = f(k,i)/sqrt 2, f(k,i) = (k+i) / (k^(5/6) i^(5/6) sqrt(k^(1/3) + i^(1/3))). */
+double dg_akappa_pair(const struct dg_mixture *mx, double akappa, int a, int b) {
+  return akappa * pow(dg_mixture_pair_G(mx, a, b), 0.1);
 }
 
 /* ---- the contact equation --------------------------------------------------------------- */

@@ -28,7 +28,8 @@ struct key {
   const char *help;         /* meaning and unit */
 };
 
-static const char *const dist_names[] = {"power", "flat", "list", NULL};
+static const char *const dist_names[] = {"power", "flat", "list", "size_power", "size_list",
+                                         NULL};
 static const char *const model_names[] = {"constant", "viscoelastic", NULL};
 static const char *const visco_names[] = {"series", "exact", NULL};
 static const char *const thermo_names[] = {"exact", "paper", "gaussian", NULL};
@@ -50,7 +51,8 @@ static const double INF = HUGE_VAL;
 
 static const struct key keys[] = {
     ENUM("mixture", "distribution", mixture.distribution, dist_names, "power",
-         "size distribution: power (n_k = n1 k^-theta), flat (n_k = n1), list (file)"),
+         "size distribution: k-mers power (n_k = n1 k^-theta), flat (n_k = n1), list (file); "
+         "size bins in SI (docs/disk.md) size_power (dn/dsigma ~ sigma^-q), size_list (file)"),
     NUM("mixture", "theta", T_DOUBLE, mixture.theta, -50, 50, 0, 0, "3",
         "power-law exponent of n_k = n1 k^-theta"),
     NUM("mixture", "kmax", T_INT, mixture.kmax, 1, DG_MAX_SPECIES, 0, 0, NULL,
@@ -61,7 +63,16 @@ static const struct key keys[] = {
     NUM("mixture", "sigma1", T_DOUBLE, mixture.sigma1, 0, INF, 1, 0, "1",
         "monomer diameter [reduced]; sigma_k = sigma1 k^(1/3)"),
     STR("mixture", "list", mixture.list, "",
-        "distribution = list: file of 'k n_k' rows (path relative to the scene)"),
+        "list: file of 'k n_k' rows; size_list: 'sigma_m n' rows, n in m^-3 or relative "
+        "when disk.dust_to_gas is given (path relative to the scene)"),
+    NUM("mixture", "sigma_min_m", T_DOUBLE, mixture.sigma_min_m, 0, INF, 1, 0, NULL,
+        "size_power: smallest grain diameter [m]"),
+    NUM("mixture", "sigma_max_m", T_DOUBLE, mixture.sigma_max_m, 0, INF, 1, 0, NULL,
+        "size_power: largest grain diameter [m]"),
+    NUM("mixture", "bins", T_INT, mixture.bins, 1, DG_MAX_SPECIES, 0, 0, NULL,
+        "size_power: logarithmic bins of diameter"),
+    NUM("mixture", "q", T_DOUBLE, mixture.q, -50, 50, 0, 0, "3.5",
+        "size_power: dn/dsigma ~ sigma^-q (MRN: 3.5)"),
 
     ENUM("collisions", "model", collisions.model, model_names, "constant",
          "restitution model: constant | viscoelastic"),
@@ -86,6 +97,8 @@ static const struct key keys[] = {
     BOOL("output", "a2", output.a2, "1", "dsmc: Sonine coefficient a2 per species"),
     BOOL("output", "pair_counts", output.pair_counts, "0",
          "dsmc: collision counts by species pair"),
+    BOOL("output", "pairs", output.pairs, "0",
+         "disk units: the sticking matrix as long-form rows, one per pair of bins"),
 
     NUM("steady", "tol", T_DOUBLE, steady.tol, 0, 1, 1, 1, "1e-12",
         "relative residual the Newton solve must reach"),
@@ -96,8 +109,9 @@ static const struct key keys[] = {
         "GSL odeiv2 stepper: auto (rk8pd, msbdf if stiff) rk8pd rkf45 rkck rk4 rk2imp "
         "rk4imp bsimp msadams msbdf"),
     NUM("evolve", "T0", T_DOUBLE, evolve.T0, 0, INF, 1, 0, "1",
-        "initial temperature of every species [reduced]"),
-    NUM("evolve", "t_end", T_DOUBLE, evolve.t_end, 0, INF, 1, 0, "100", "end time [reduced]"),
+        "initial temperature of every species [reduced; K in disk units, default T_g]"),
+    NUM("evolve", "t_end", T_DOUBLE, evolve.t_end, 0, INF, 1, 0, "100",
+        "end time [reduced; s in disk units, required there]"),
     NUM("evolve", "samples", T_INT, evolve.samples, 2, 10000000, 0, 0, "101",
         "output times, t = 0 and t_end included"),
     ENUM("evolve", "spacing", evolve.spacing, spacing_names, "linear",
@@ -111,9 +125,10 @@ static const struct key keys[] = {
 
     NUM("dsmc", "N1", T_DOUBLE, dsmc.N1, 1, 1e11, 0, 0, NULL,
         "monomers simulated (1e7 or 10000000); N_k = floor(N1 n_k/n1)"),
-    NUM("dsmc", "t_end", T_DOUBLE, dsmc.t_end, 0, INF, 1, 0, "10", "simulated time [reduced]"),
+    NUM("dsmc", "t_end", T_DOUBLE, dsmc.t_end, 0, INF, 1, 0, "10",
+        "simulated time [reduced; s in disk units, required there]"),
     NUM("dsmc", "transient", T_DOUBLE, dsmc.transient, 0, INF, 0, 0, NULL,
-        "averages use t > transient (default: t_end/2)"),
+        "averages use t > transient [reduced; s in disk units] (default: t_end/2)"),
     NUM("dsmc", "samples", T_INT, dsmc.samples, 2, 10000000, 0, 0, NULL,
         "sample times (default: one every tenth of the fastest 1/(2 gamma_k))"),
     ENUM("dsmc", "thermostat", dsmc.thermostat, thermo_names, "exact",
@@ -122,7 +137,10 @@ static const struct key keys[] = {
         "paper/gaussian: thermostat step = time of N h collisions"),
     NUM("dsmc", "seed", T_ULONG, dsmc.seed, 0, 1.8e19, 0, 0, "1", "random seed"),
     NUM("dsmc", "threads", T_INT, dsmc.threads, 1, 256, 0, 0, "2", "worker threads"),
-    NUM("dsmc", "T0", T_DOUBLE, dsmc.T0, 0, INF, 1, 0, "1", "initial temperature [reduced]"),
+    NUM("dsmc", "T0", T_DOUBLE, dsmc.T0, 0, INF, 1, 0, "1",
+        "initial temperature [reduced; K in disk units, default T_g]"),
+    NUM("dsmc", "min_grains", T_DOUBLE, dsmc.min_grains, 1, 1e11, 0, 0, "100",
+        "disk units: bins that would get fewer grains are left out (and named)"),
 
     NUM("disk", "T_g_K", T_DOUBLE, disk.T_g_K, 0, INF, 1, 0, NULL, "gas temperature [K]"),
     NUM("disk", "n_g_m3", T_DOUBLE, disk.n_g_m3, 0, INF, 1, 0, NULL,
@@ -320,6 +338,21 @@ const char *dg_scene_where(const struct dg_scene *s, const char *section_dot_key
   return where;
 }
 
+int dg_scene_given(const struct dg_scene *s, const char *section_dot_key) {
+  int i = key_index(section_dot_key);
+  return i >= 0 && s->key_line[i] != 0;
+}
+
+const char *dg_scene_given_in(const struct dg_scene *s, const char *section) {
+  static _Thread_local char key[128];
+  for (size_t i = 0; i < NKEYS; i++)
+    if (!strcmp(keys[i].section, section) && s->key_line[i]) {
+      snprintf(key, sizeof key, "%s.%s", keys[i].section, keys[i].name);
+      return key;
+    }
+  return NULL;
+}
+
 int dg_scene_require(const struct dg_scene *s, const char *section_dot_key) {
   int i = key_index(section_dot_key);
   if (i >= 0 && s->key_line[i] != 0) return DG_OK;
@@ -382,11 +415,27 @@ static int check_scene(struct dg_scene *s) {
   if (!valid)
     return dg_scene_fail(s, "output.species", "'%s' is not 'all' or a list like 1-10,20 of k in 1..%d",
                          s->output.species, DG_MAX_SPECIES);
-  if (s->mixture.distribution != DG_DIST_LIST && s->key_line[key_index("mixture.kmax")] &&
+  if ((s->mixture.distribution == DG_DIST_POWER || s->mixture.distribution == DG_DIST_FLAT) &&
+      s->key_line[key_index("mixture.kmax")] &&
       (st = dg_scene_species_check(s, s->mixture.kmax)))
     return st;
-  if (s->mixture.distribution == DG_DIST_LIST && !s->mixture.list[0])
-    return dg_scene_fail(s, "mixture.distribution", "distribution = list needs mixture.list");
+  int dist = s->mixture.distribution;
+  if ((dist == DG_DIST_LIST || dist == DG_DIST_SIZE_LIST) && !s->mixture.list[0])
+    return dg_scene_fail(s, "mixture.distribution", "distribution = %s needs mixture.list",
+                         dist == DG_DIST_LIST ? "list" : "size_list");
+  static const char *const size_keys[] = {"mixture.sigma_min_m", "mixture.sigma_max_m",
+                                          "mixture.bins", "mixture.q"};
+  for (size_t j = 0; dist != DG_DIST_SIZE_POWER && j < sizeof size_keys / sizeof *size_keys; j++)
+    if (dg_scene_given(s, size_keys[j]))
+      return dg_scene_fail(s, size_keys[j], "only for mixture.distribution = size_power");
+  if (dist == DG_DIST_SIZE_POWER && dg_scene_given(s, "mixture.sigma_min_m") &&
+      dg_scene_given(s, "mixture.sigma_max_m") &&
+      !(s->mixture.sigma_min_m < s->mixture.sigma_max_m))
+    return dg_scene_fail(s, "mixture.sigma_max_m", "%g must be above mixture.sigma_min_m %g",
+                         s->mixture.sigma_max_m, s->mixture.sigma_min_m);
+  if (dist >= DG_DIST_SIZE_POWER && dg_scene_given(s, "mixture.kmax"))
+    return dg_scene_fail(s, "mixture.kmax", "not used with size bins (mixture.bins, or the "
+                         "rows of mixture.list)");
   if (!s->key_line[key_index("dsmc.transient")]) s->dsmc.transient = 0.5 * s->dsmc.t_end;
   if (s->dsmc.transient >= s->dsmc.t_end)
     return dg_scene_fail(s, "dsmc.transient", "transient %g must be below dsmc.t_end %g",

@@ -42,7 +42,7 @@ static double xi_const_paper(const struct dg_mixture *mx, double eps, int k, int
 static double xi_visc_paper(const struct dg_mixture *mx, double akappa, int k, int i, double Tk,
                             double Ti) {
   double mk = mx->m[k - 1], mi = mx->m[i - 1], sig = (mx->sigma[k - 1] + mx->sigma[i - 1]) / 2;
-  double R = (Tk * mi + Ti * mk) / (Tk * (mi + mk)), akki = dg_akappa_pair(akappa, k, i);
+  double R = (Tk * mi + Ti * mk) / (Tk * (mi + mk)), akki = dg_akappa_pair(mx, akappa, k - 1, i - 1);
   double sum = 0;
   for (int n = 2; n <= 40; n++) {
     double hn = n <= 20 ? dg_h[n] : 0, An = 4 * hn;
@@ -66,7 +66,7 @@ static void q_monte_carlo(const struct dg_mixture *mx, const struct dg_restituti
   gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(g, 2385 + 31 * k + i);
   double mk = mx->m[k - 1], mi = mx->m[i - 1], meff = mk * mi / (mk + mi);
-  double sak = sqrt(dg_akappa_pair(akappa, k, i)), sum = 0, sum2 = 0;
+  double sak = sqrt(dg_akappa_pair(mx, akappa, k - 1, i - 1)), sum = 0, sum2 = 0;
   for (long j = 0; j < n; j++) {
     double vk[3], vi[3], e[3], gn = 0, vke = 0;
     gsl_ran_dir_3d(g, &e[0], &e[1], &e[2]);

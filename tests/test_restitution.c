@@ -85,10 +85,26 @@ int main(void) {
   CHECK(fabs(F[0] - 1.723) < 1e-15 && fabs(F[1] - 1.723 * 1.723) < 1e-14, "constant moments", "%g %g", F[0],
         F[1]);
   /* pair constant: f(1,1) = sqrt 2 gives the monomer value */
-  CHECK_REL(dg_akappa_pair(0.2385, 1, 1), 0.2385, 1e-15, "akappa_11 = akappa");
+  struct dg_mixture km;
+  dg_mixture_create(&km, &(struct dg_mixture_params){.distribution = DG_DIST_FLAT, .kmax = 7,
+                                                       .n1 = 1, .m1 = 1, .sigma1 = 1},
+                    &(struct dg_gas_params){.T_g = 1, .gamma01 = 0.5});
+  CHECK_REL(dg_akappa_pair(&km, 0.2385, 0, 0), 0.2385, 1e-15, "akappa_11 = akappa");
   double f = (3.0 + 7.0) / (pow(21.0, 5.0 / 6.0) * sqrt(cbrt(3.0) + cbrt(7.0)));
-  CHECK_REL(dg_akappa_pair(0.2385, 3, 7), 0.2385 * pow(f / sqrt(2), 0.4), 1e-14,
+  CHECK_REL(dg_akappa_pair(&km, 0.2385, 2, 6), 0.2385 * pow(f / sqrt(2), 0.4), 1e-14,
             "akappa_37 from Eq. kappa (corrected)");
+  dg_mixture_free(&km);
+  /* grains of any size: kappa_ki/kappa_11 = sqrt(R_ki/R_11) m_eff,11/m_eff,ki with the reduced
+   * radius R and mass m_eff of each pair (docs/corrections.md §2), here for two bins of mass
+   * ratio 5.3 and diameter ratio 1.9 (not a k-mer: 5.3^(1/3) = 1.74) */
+  struct dg_mixture bm;
+  dg_mixture_alloc(&bm, 2);
+  double xm[2] = {1, 5.3}, cm[2] = {1, 1.9};
+  for (int j = 0; j < 2; j++) bm.x[j] = xm[j], bm.c[j] = cm[j], bm.p[j] = pow(xm[j], 4) / (cm[j] * cm[j]);
+  double Rr = (cm[0] * cm[1] / (cm[0] + cm[1])) / 0.5, Mr = 0.5 / (xm[0] * xm[1] / (xm[0] + xm[1]));
+  CHECK_REL(dg_akappa_pair(&bm, 0.2385, 0, 1), 0.2385 * pow(sqrt(Rr) * Mr, 0.4), 1e-14,
+            "akappa of two size bins from R_eff and m_eff (Eq. kappa, corrected)");
+  dg_mixture_free(&bm);
   /* the model owns its range: the series holds to s = 0.7 and is held to [0, 1] beyond,
    * where it leaves that interval (eps_series(1.5) ~ -211); inside, eps is passed unchanged */
   int clamp_ok = 1;
