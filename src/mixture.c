@@ -38,8 +38,8 @@ int dg_list_rows(const char *path, const char *where, const char *fields,
               : dg_number_parse(q, &b, why, sizeof why) ? 2 : 0;
     if (bad) { /* name the field: "k n_k" -> k or n_k */
       size_t n1 = strcspn(fields, " ");
-      st = dg_error_set(DG_EINPUT, "%s:%d: mixture.list: %.*s: %s", path, lineno,
-                        bad == 1 ? (int)n1 : (int)strlen(fields + n1 + 1),
+      st = dg_error_set(DG_EINPUT, "%s:%d: mixture.list: %.*s must be a decimal number: %s",
+                        path, lineno, bad == 1 ? (int)n1 : (int)strlen(fields + n1 + 1),
                         bad == 1 ? fields : fields + n1 + 1, why);
       break;
     }
