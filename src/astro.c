@@ -54,6 +54,9 @@ void dg_astro_mmsn(double r_AU, double mu, double *T_K, double *n_m3, double *H_
 
 int dg_astro_require(const struct dg_scene *s) {
   int st;
+  if (s->mixture.distribution == DG_DIST_SIZE_POWER || s->mixture.distribution == DG_DIST_SIZE_LIST)
+    return dg_scene_fail(s, "mixture.distribution", "estimate takes one grain size (k-mers of "
+                         "disk.sigma_m); for size bins run steady, evolve or dsmc (docs/disk.md)");
   if (s->disk.model == DG_DISK_FIXED) {
     if ((st = dg_scene_require(s, "disk.T_g_K"))) return st;
     if ((st = dg_scene_require(s, "disk.n_g_m3"))) return st;

@@ -123,3 +123,9 @@ out=$("$bin" evolve "$dir/bad.ini" 2>&1 >/dev/null); rc=$?
 if [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -qF "evolve.t_end: required key missing"; then
   pass "rejects a disk evolve without evolve.t_end [s]"
 else fail "rejects a disk evolve without evolve.t_end" "rc=$rc msg='$out'"; fi
+# estimate takes one grain size: size bins are for the full solvers
+printf '%s\n%s\n' "$P" "$G" > "$dir/bad.ini"
+out=$("$bin" estimate "$dir/bad.ini" 2>&1 >/dev/null); rc=$?
+if [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -qF "bad.ini:2: mixture.distribution: estimate takes one grain size"; then
+  pass "estimate refuses size bins, naming the key"
+else fail "estimate refuses size bins" "rc=$rc msg='$out'"; fi
