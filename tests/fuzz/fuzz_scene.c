@@ -1,7 +1,9 @@
 /* fuzz_scene.c: libFuzzer harness of the scene loader (scene.c, lex.c) with a list file and
  * overrides, then the species it builds (mixture.c). The input is up to three parts split at
  * "\n%%\n": the scene, the list file l.txt beside it, and overrides one a line. Any input must
- * load or be refused with DG_EINPUT and a message; the sanitizers catch the rest. */
+ * load or be refused with DG_EINPUT and a message; the sanitizers catch the rest. A disk
+ * scene (size bins in SI) that passes its key checks has its bins and reduced mixture built
+ * (disk.c), a size list read from l.txt. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "disk.h"
 #include "dustgas.h"
 
 static char dir[64], scene[96], list[96];
@@ -51,7 +54,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int st = dg_scene_load(&s, scene, nov, ov);
   if (st && st != DG_EINPUT) abort();
   if (st && !dg_error_message()[0]) abort();
-  if (!st) {
+  if (!st && dg_disk_mode(&s)) {
+    struct dg_disk d;
+    struct dg_mixture mx;
+    struct dg_restitution r;
+    st = dg_disk_require(&s);
+    if (!st && s.mixture.bins <= 1000 && s.mixture.kmax <= 1000 && !(st = dg_disk_create(&d, &s))) {
+      if (!(st = dg_disk_mixture(&d, &s, &mx, &r))) {
+        dg_restitution_free(&r);
+        dg_mixture_free(&mx);
+      }
+      dg_disk_free(&d);
+    }
+    if (st && st != DG_EINPUT && st != DG_EFAIL) abort();
+    if (st && !dg_error_message()[0]) abort();
+  } else if (!st) {
     struct dg_mixture mx;
     if (s.mixture.kmax <= 1000 && !dg_mixture_create(&mx, &s.mixture, &s.gas)) {
       dg_scene_species_check(&s, mx.K);

@@ -22,7 +22,11 @@ for h in "$fb"/fuzz/fuzz_*; do
     fuzz_scene)
       for s in scenes/*.ini; do cp "$s" "$seeds/"; done
       printf '[mixture]\ndistribution = list\nlist = l.txt\n[collisions]\nepsilon = 0.7\n[gas]\nT_g = 1\n\n%%%%\n1 1\n2 0.125\n# comment\n3 0.037\n\n%%%%\ngas.T_g=2\noutput.species=1-2\n' \
-        > "$seeds/list" ;;
+        > "$seeds/list"
+      printf '[mixture]\ndistribution = size_list\nlist = l.txt\n[collisions]\nepsilon = 0.7\n[disk]\nmodel = mmsn\ndust_to_gas = 0.01\n\n%%%%\n# sigma_m n\n1e-8 1\n2e-8 0.125\n4e-8 0.037\n\n%%%%\ndisk.r_AU=3\n' \
+        > "$seeds/size_list"
+      printf '[mixture]\ndistribution = size_power\nsigma_min_m = 1e-8\nsigma_max_m = 2e-5\nbins = 48\nq = 3.5\n[collisions]\nmodel = viscoelastic\n[material]\nA_s = 1e-10\n[disk]\nT_g_K = 100\nn_g_m3 = 1e18\n\n%%%%\n\n%%%%\ndisk.dust_to_gas_by=mass\n' \
+        > "$seeds/size_power" ;;
     fuzz_manifest) for s in sweeps/*.ini; do cp "$s" "$seeds/"; done ;;
     fuzz_checkpoint) DG_FUZZ_SEED="$seeds/ck" "$h" -runs=0 > /dev/null 2>&1 ;;
   esac
