@@ -210,6 +210,16 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
   st = dg_evolve(&mx, &r, &ep, nt, t, T, &done, &steps);
   double t1 = wall();
   if (progress_shown) fprintf(stderr, "\n");
+  if (st && r.varies && isfinite(r.s_valid)) { /* the likeliest cause: the series' range */
+    double sth = sqrt(r.akappa) * pow(4 * fmax(ep.T0, mx.T_g) / mx.m[0], 0.05);
+    if (sth > r.s_valid) {
+      char why[1024];
+      snprintf(why, sizeof why, "%s", dg_error_message());
+      st = dg_error_set(st, "%s; s = %.3g of Eq. epsx at the monomers' thermal speed is "
+                        "beyond the series' range s <= %g: use collisions.viscoelastic = exact",
+                        why, sth, r.s_valid);
+    }
+  }
   if (st) goto done;
   dg_record_text(rec, "restitution", r.name);
   dg_record_text(rec, "stepper", stepper);

@@ -129,3 +129,8 @@ out=$("$bin" estimate "$dir/bad.ini" 2>&1 >/dev/null); rc=$?
 if [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -qF "bad.ini:2: mixture.distribution: estimate takes one grain size"; then
   pass "estimate refuses size bins, naming the key"
 else fail "estimate refuses size bins" "rc=$rc msg='$out'"; fi
+# a viscoelastic series far beyond its range: evolve fails (exit 1) and says what to do
+out=$("$bin" evolve "$dir/bad.ini" collisions.model=viscoelastic material.A_s=1e-10 disk.dust_to_gas=100 evolve.t_end=1e4 evolve.T0=30 2>&1 >/dev/null); rc=$?
+if [ "$rc" -eq 1 ] && printf '%s' "$out" | grep -qF "beyond the series' range s <= 0.7: use collisions.viscoelastic = exact"; then
+  pass "evolve beyond the series' range names the cause and the fix"
+else fail "evolve beyond the series' range" "rc=$rc msg='$out'"; fi
