@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "disk.h"
 #include "engine.h"
+#include "sticking.h"
 
 static double wall(void) {
   struct timespec ts;
@@ -82,17 +83,91 @@ static void steady_progress(int iterations, double residual, double wall_s) {
           residual, wall_s);
 }
 
+/* steady -o: the sticking matrix and the bins, handed by the run to the command for the
+ * HDF5 file (NULL: nobody asks, as for a sweep's points). */
+struct steady_kept {
+  struct dg_sticking st; /* K = 0: no matrix (a reduced-unit scene, or output.full = 0) */
+  struct dg_disk d;
+  double *T_eff_K;       /* K x K, T_eff of each pair in K */
+};
+static _Thread_local struct steady_kept *steady_keep;
+
+/* T_eff of bins k, i in K (a bin with itself: T_k exactly) from the reduced T. */
+static double T_eff_K(const struct dg_disk *d, const double *T, int k, int i) {
+  return dg_pair_T_eff(d->m_kg[k], d->m_kg[i], T[k] * d->T_g_K, T[i] * d->T_g_K);
+}
+
 /* Disk units: the table of bins in SI, k sigma_m m_kg n_m3 T_K T_over_T_g tau_s, with
- * tau_k = 1/(2 gamma_k) the relaxation time of bin k in the gas alone. */
-static void disk_table(struct dg_record *rec, const struct theory *t, const double *T) {
-  static const char *const cols[] = {"k", "sigma_m", "m_kg", "n_m3", "T_K", "T_over_T_g",
-                                     "tau_s"};
+ * tau_k = 1/(2 gamma_k) the relaxation time of bin k in the gas alone, and the bin's pair
+ * with itself from the sticking matrix: W_ad_self_J f_stick_self bounce_self. */
+static void disk_table(struct dg_record *rec, const struct theory *t, const double *T,
+                       const struct dg_sticking *sm) {
+  static const char *const cols[] = {"k",     "sigma_m",    "m_kg",         "n_m3",
+                                     "T_K",   "T_over_T_g", "tau_s",        "W_ad_self_J",
+                                     "f_stick_self", "bounce_self"};
   for (size_t c = 0; c < sizeof cols / sizeof *cols; c++) dg_record_column(rec, cols[c], "%.17g", 0);
   const struct dg_disk *d = &t->d;
-  for (int k = 0; k < t->mx.K; k++)
+  int K = t->mx.K;
+  for (int k = 0; k < K; k++) {
+    size_t e = (size_t)k * K + k;
     if (dg_scene_species_selected(rec->scene, k + 1))
       dg_record_row(rec, (double[]){k + 1, d->sigma_m[k], d->m_kg[k], d->n_m3[k],
-                                    T[k] * d->T_g_K, T[k], 0.5 / t->mx.gamma[k] * d->time_s});
+                                    T[k] * d->T_g_K, T[k], 0.5 / t->mx.gamma[k] * d->time_s,
+                                    sm->W_ad_J[e], sm->f_stick[e], sm->bounce[e]});
+  }
+}
+
+/* output.pairs = 1: the table of pairs k <= i of the selected bins instead (a record has one
+ * table), k i sigma_k_m sigma_i_m T_k_K T_i_K W_ad_J T_eff_K f_stick bounce. */
+static void pair_table(struct dg_record *rec, const struct theory *t, const double *T,
+                       const struct dg_sticking *sm) {
+  static const char *const cols[] = {"k",      "i",     "sigma_k_m", "sigma_i_m", "T_k_K",
+                                     "T_i_K",  "W_ad_J", "T_eff_K",  "f_stick",   "bounce"};
+  for (size_t c = 0; c < sizeof cols / sizeof *cols; c++) dg_record_column(rec, cols[c], "%.17g", 0);
+  const struct dg_disk *d = &t->d;
+  int K = t->mx.K;
+  for (int k = 0; k < K; k++)
+    for (int i = k; i < K; i++) {
+      size_t e = (size_t)k * K + i;
+      if (dg_scene_species_selected(rec->scene, k + 1) && dg_scene_species_selected(rec->scene, i + 1))
+        dg_record_row(rec, (double[]){k + 1, i + 1, d->sigma_m[k], d->sigma_m[i],
+                                      T[k] * d->T_g_K, T[i] * d->T_g_K, sm->W_ad_J[e],
+                                      T_eff_K(d, T, k, i), sm->f_stick[e], sm->bounce[e]});
+    }
+}
+
+/* Disk units: the sticking matrix of the bins at the steady T_k (sticking.h), its summary as
+ * scalars and the table (of bins, or of pairs with output.pairs = 1). With steady_keep set,
+ * the matrix and the bins move there. */
+static int disk_sticking(struct dg_record *rec, struct theory *t, const double *T) {
+  const struct dg_disk *d = &t->d;
+  int K = t->mx.K;
+  double *TJ = malloc(K * sizeof *TJ);
+  if (!TJ) return dg_error_set(DG_EFAIL, "out of memory");
+  for (int k = 0; k < K; k++) TJ[k] = T[k] * d->energy_J;
+  struct dg_sticking sm;
+  int st = dg_sticking_create(&sm, &t->rs.material, K, d->sigma_m, d->m_kg, TJ);
+  if (!st) {
+    struct dg_sticking_summary sum;
+    dg_sticking_summarize(&sm, d->sigma_m, d->m_kg, d->n_m3, TJ, &sum);
+    dg_record_num(rec, "bounce_pair_fraction", sum.bounce_pair_fraction);
+    dg_record_num(rec, "bounce_collision_fraction", sum.bounce_collision_fraction);
+    dg_record_num(rec, "f_stick_collisions", sum.f_stick_collisions);
+    dg_record_num(rec, "sigma_stick_self_m", sum.sigma_stick_self_m);
+    (t->rs.output.pairs ? pair_table : disk_table)(rec, t, T, &sm);
+    if (steady_keep && !(steady_keep->T_eff_K = malloc((size_t)K * K * sizeof(double))))
+      st = dg_error_set(DG_EFAIL, "out of memory");
+    if (steady_keep && !st) {
+      for (int k = 0; k < K; k++)
+        for (int i = 0; i < K; i++) steady_keep->T_eff_K[(size_t)k * K + i] = T_eff_K(d, T, k, i);
+      steady_keep->st = sm, steady_keep->d = t->d;
+      memset(&t->d, 0, sizeof t->d);
+    } else {
+      dg_sticking_free(&sm);
+    }
+  }
+  free(TJ);
+  return st;
 }
 
 int dg_engine_steady(const struct dg_scene *s0, struct dg_record *rec) {
@@ -150,7 +225,7 @@ int dg_engine_steady(const struct dg_scene *s0, struct dg_record *rec) {
     dg_record_num(rec, "wall_full_s", t2 - t1);
     if (t.disk) {
       dg_record_num(rec, "T1_K", T[0] * t.d.T_g_K);
-      disk_table(rec, &t, T);
+      st = disk_sticking(rec, &t, T);
       goto done;
     }
     dg_record_column(rec, "k", "%.17g", 0);
@@ -273,7 +348,33 @@ static int write_temperature_h5(const char *path, const struct dg_record *rec) {
   return st;
 }
 
-/* steady and evolve: parse, load, check, run the engine, write -o (evolve), print. */
+/* steady -o: the scalars as root attributes, the table as one dataset a column (bins/, pairs/
+ * with output.pairs = 1, species/ in reduced units) and for a disk scene's full system the
+ * sticking matrix, sticking/{f_stick,W_ad_J,T_eff_K}[k][i] and sticking/{sigma_m,m_kg}[k]. */
+static int write_steady_h5(const char *path, const struct dg_record *rec,
+                           const struct steady_kept *kept) {
+  const struct dg_sticking *sm = &kept->st;
+  struct dg_h5 *h;
+  int st = dg_h5_open(&h, path, rec->command, rec->scene);
+  if (!st) {
+    st = dg_record_h5_attrs(h, rec);
+    const char *group = rec->scene->output.pairs ? "pairs" : sm->K ? "bins" : "species";
+    if (!st && rec->ncol) st = dg_record_h5_table(h, rec, group);
+    if (!st && sm->K) {
+      int K = sm->K;
+      st = dg_h5_matrix_double(h, "sticking/f_stick", K, K, sm->f_stick, "1");
+      if (!st) st = dg_h5_matrix_double(h, "sticking/W_ad_J", K, K, sm->W_ad_J, NULL);
+      if (!st) st = dg_h5_matrix_double(h, "sticking/T_eff_K", K, K, kept->T_eff_K, NULL);
+      if (!st) st = dg_h5_column_double(h, "sticking/sigma_m", K, kept->d.sigma_m);
+      if (!st) st = dg_h5_column_double(h, "sticking/m_kg", K, kept->d.m_kg);
+    }
+    int st2 = dg_h5_close(h, st == DG_OK);
+    if (!st) st = st2;
+  }
+  return st;
+}
+
+/* steady and evolve: parse, load, check, run the engine, write -o, print. */
 static int theory_command(const char *name, const char *const *options, const char *help,
                           int argc, char **argv) {
   const struct dg_engine *e = dg_engine_find(name);
@@ -290,17 +391,28 @@ static int theory_command(const char *name, const char *const *options, const ch
   struct dg_record rec;
   dg_record_init(&rec, name, &s);
   show_progress = 1;
+  int steady = !strcmp(name, "steady");
+  static struct steady_kept kept;
+  if (steady && a.out) steady_keep = &kept;
   if (!st) st = e->run(&s, &rec);
+  steady_keep = NULL;
   if (!st && rec.note[0]) fprintf(stderr, "dustgas %s: %s\n", name, rec.note);
-  if (!st && a.out) st = write_temperature_h5(a.out, &rec);
+  if (!st && a.out)
+    st = steady ? write_steady_h5(a.out, &rec, &kept) : write_temperature_h5(a.out, &rec);
   if (!st) st = dg_record_write(stdout, &rec);
   if (st) fprintf(stderr, "dustgas %s: %s\n", name, dg_error_message());
   dg_record_free(&rec);
+  dg_sticking_free(&kept.st);
+  dg_disk_free(&kept.d);
+  free(kept.T_eff_K);
+  kept.T_eff_K = NULL;
   return st;
 }
 
+static const char *const h5_options[] = {"-o OUT.h5", NULL};
+
 int dg_cmd_steady(int argc, char **argv) {
-  return theory_command("steady", NULL,
+  return theory_command("steady", h5_options,
                         "Steady states of the temperature equations: the cubic (Eq. x) with b "
                         "at\nequipartition, the single equation EqT1 with b = b(T_1), and the "
                         "full\nK-species system (Eq. Tsteady) by Newton's method. Writes '# name "
@@ -311,8 +423,7 @@ int dg_cmd_steady(int argc, char **argv) {
 }
 
 int dg_cmd_evolve(int argc, char **argv) {
-  static const char *const options[] = {"-o OUT.h5", NULL};
-  return theory_command("evolve", options,
+  return theory_command("evolve", h5_options,
                         "Integrate the temperature equations, Eq. sys, from T_k(0) = evolve.T0 "
                         "with a\nGSL odeiv2 stepper (implicit ones get the analytic Jacobian). "
                         "Writes a table\nt T_k... at the sample times (stdout) and, with -o, an "

@@ -364,5 +364,9 @@ int dg_h5_close(struct dg_h5 *h, int commit);
 int dg_h5_create(struct dg_h5 **h, const char *path);
 int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v);
 int dg_h5_column_string(struct dg_h5 *h, const char *path, long n, char *const *v);
+/* A rows x cols dataset v[r * cols + c] at `path`, with `units` (NULL: from the name's
+ * suffix, as a column's). */
+int dg_h5_matrix_double(struct dg_h5 *h, const char *path, long rows, long cols,
+                        const double *v, const char *units);
 
 #endif

@@ -19,6 +19,19 @@ static int require_theory(const struct dg_scene *s) {
   return dg_scene_require_theory(s);
 }
 
+/* steady: output.pairs asks for the table of the sticking matrix, which needs size bins in
+ * metres and the full system's T_k (docs/sticking.md). */
+static int require_steady(const struct dg_scene *s) {
+  int st = require_theory(s);
+  if (!st && s->output.pairs && !dg_disk_mode(s))
+    st = dg_scene_fail(s, "output.pairs", "the sticking matrix needs grain sizes in metres "
+                       "(a disk scene: docs/sticking.md)");
+  if (!st && s->output.pairs && !s->output.full)
+    st = dg_scene_fail(s, "output.pairs", "the sticking matrix is taken at the full system's "
+                       "T_k: needs output.full = 1");
+  return st;
+}
+
 static int require_evolve(const struct dg_scene *s) {
   int st = require_theory(s);
   if (!st && dg_disk_mode(s)) st = dg_scene_require(s, "evolve.t_end");
@@ -34,7 +47,7 @@ static int require_dsmc(const struct dg_scene *s) {
 
 const struct dg_engine dg_engines[] = {
     {"estimate", "disk material mixture collisions", dg_astro_require, dg_engine_estimate},
-    {"steady", "mixture collisions gas disk material output steady", require_theory,
+    {"steady", "mixture collisions gas disk material output steady", require_steady,
      dg_engine_steady},
     {"evolve", "mixture collisions gas disk material output evolve", require_evolve,
      dg_engine_evolve},

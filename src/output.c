@@ -226,14 +226,25 @@ static hid_t parent_group(hid_t file, const char *path, const char **name) {
   return g;
 }
 
-int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v) {
+/* A double dataset of `rank` dimensions at `path` ("a/b/name"), with its units. */
+static int dataset_double(struct dg_h5 *h, const char *path, int rank, const hsize_t *dim,
+                          const double *v, const char *units) {
   const char *name;
   hid_t g = parent_group(h->file, path, &name);
-  hsize_t dim[1] = {(hsize_t)n};
-  herr_t e = g < 0 ? -1 : write_dataset(g, name, H5T_NATIVE_DOUBLE, 1, dim, v,
-                                         column_units(path));
+  herr_t e = g < 0 ? -1 : write_dataset(g, name, H5T_NATIVE_DOUBLE, rank, dim, v, units);
   if (g >= 0) H5Gclose(g);
   return e < 0 ? dg_error_set(DG_EFAIL, "HDF5: cannot write %s", path) : DG_OK;
+}
+
+int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v) {
+  hsize_t dim[1] = {(hsize_t)n};
+  return dataset_double(h, path, 1, dim, v, column_units(path));
+}
+
+int dg_h5_matrix_double(struct dg_h5 *h, const char *path, long rows, long cols,
+                        const double *v, const char *units) {
+  hsize_t dim[2] = {(hsize_t)rows, (hsize_t)cols};
+  return dataset_double(h, path, 2, dim, v, units ? units : column_units(path));
 }
 
 int dg_h5_column_string(struct dg_h5 *h, const char *path, long n, char *const *v) {

@@ -34,3 +34,33 @@ void dg_sticking_free(struct dg_sticking *st) {
   free(st->W_ad_J), free(st->T_eff_J), free(st->f_stick), free(st->bounce);
   memset(st, 0, sizeof *st);
 }
+
+double dg_pair_collision_rate(double nk, double ni, double sk, double si, double mk, double mi,
+                              double Tk, double Ti, int same) {
+  double s = 0.5 * (sk + si);
+  return (same ? 0.5 : 1.0) * nk * ni * M_PI * s * s * sqrt(8 * (Tk / mk + Ti / mi) / M_PI);
+}
+
+void dg_sticking_summarize(const struct dg_sticking *st, const double *sigma_m,
+                           const double *m_kg, const double *n_m3, const double *T_J,
+                           struct dg_sticking_summary *out) {
+  int K = st->K;
+  double nmax = 0, pairs = 0, bounce = 0, w_all = 0, w_bounce = 0, w_stick = 0;
+  for (int k = 0; k < K; k++) nmax = fmax(nmax, n_m3[k]);
+  out->sigma_stick_self_m = NAN;
+  for (int k = 0; k < K; k++) {
+    if (!st->bounce[(size_t)k * K + k] && isnan(out->sigma_stick_self_m))
+      out->sigma_stick_self_m = sigma_m[k];
+    for (int i = k; i < K; i++) {
+      size_t e = (size_t)k * K + i;
+      /* densities over the largest: the weights' ratios, without under- or overflow */
+      double w = dg_pair_collision_rate(n_m3[k] / nmax, n_m3[i] / nmax, sigma_m[k], sigma_m[i],
+                                        m_kg[k], m_kg[i], T_J[k], T_J[i], k == i);
+      pairs += 1, bounce += st->bounce[e];
+      w_all += w, w_bounce += st->bounce[e] ? w : 0, w_stick += w * st->f_stick[e];
+    }
+  }
+  out->bounce_pair_fraction = bounce / pairs;
+  out->bounce_collision_fraction = w_bounce / w_all;
+  out->f_stick_collisions = w_stick / w_all;
+}
