@@ -418,7 +418,13 @@ int dg_cmd_steady(int argc, char **argv) {
                         "full\nK-species system (Eq. Tsteady) by Newton's method. Writes '# name "
                         "= value'\nscalars (b, B = T1/T_g, T1_cubic, T1_single, iterations, "
                         "residual, wall_s)\nand a table k n_k T_k T_k_over_T_g for the full "
-                        "system.",
+                        "system. A disk scene (grain\nsizes in metres) writes the bins in SI and "
+                        "the sticking matrix at the full\nsystem's T_k (docs/sticking.md): "
+                        "columns W_ad_self_J f_stick_self bounce_self,\nscalars "
+                        "bounce_pair_fraction bounce_collision_fraction f_stick_collisions\n"
+                        "sigma_stick_self_m; output.pairs = 1: a table of the pairs k <= i "
+                        "instead.\nWith -o, an HDF5 file: the scalars as attributes, the table, "
+                        "and\nsticking/{f_stick,W_ad_J,T_eff_K}[k][i], sticking/{sigma_m,m_kg}.",
                         argc, argv);
 }
 

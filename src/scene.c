@@ -98,7 +98,8 @@ static const struct key keys[] = {
     BOOL("output", "pair_counts", output.pair_counts, "0",
          "dsmc: collision counts by species pair"),
     BOOL("output", "pairs", output.pairs, "0",
-         "disk units: the sticking matrix as long-form rows, one per pair of bins"),
+         "steady, disk units: the table of the pairs k <= i of the sticking matrix instead "
+         "of the bins (docs/sticking.md)"),
 
     NUM("steady", "tol", T_DOUBLE, steady.tol, 0, 1, 1, 1, "1e-12",
         "relative residual the Newton solve must reach"),

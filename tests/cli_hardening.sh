@@ -38,12 +38,11 @@ fi
 expect "eps refuses -o (it writes no file)" 2 "'-o' is not one of its options" \
   "$bin" eps scenes/fig1-visco.ini -o "$dir/x.h5"
 [ ! -e "$dir/x.h5" ] || fail "eps -o" "wrote $dir/x.h5"
-expect "steady refuses -o" 2 "'-o' is not one of its options" "$bin" steady $C -o "$dir/x.h5"
 u_steady=$("$bin" steady --help | head -1) u_evolve=$("$bin" evolve --help | head -1)
 u_dsmc=$("$bin" dsmc --help | head -1) u_eps=$("$bin" eps --help | head -1)
 case "$u_steady|$u_eps|$u_evolve|$u_dsmc" in
-  *-o*'|'*-o*'|'*) fail "usage lines" "steady/eps offer -o: $u_steady / $u_eps" ;;
-  *'|'*'|'*"[-o OUT.h5]"*'|'*"[-o OUT.h5] [--checkpoint FILE] [--checkpoint-every SEC]"*)
+  *'|'*-o*'|'*'|'*) fail "usage lines" "eps offers -o: $u_eps" ;;
+  *"[-o OUT.h5]"*'|'*'|'*"[-o OUT.h5]"*'|'*"[-o OUT.h5] [--checkpoint FILE] [--checkpoint-every SEC]"*)
     pass "usage lines show each command's options" ;;
   *) fail "usage lines" "$u_steady / $u_eps / $u_evolve / $u_dsmc" ;;
 esac
@@ -104,7 +103,10 @@ fi
 if command -v h5dump > /dev/null; then
   "$bin" estimate $C $EST mixture.kmax=3 disk.pair_sigma2_m=1e-5 -o "$dir/p.h5" > /dev/null 2>&1
   "$bin" evolve $C evolve.samples=5 -o "$dir/v.h5" > /dev/null 2>&1
-  for f in p v; do
+  "$bin" steady $C -o "$dir/s.h5" > /dev/null 2>&1
+  printf '[mixture]\ndistribution = size_power\nsigma_min_m = 1e-8\nsigma_max_m = 1e-5\nbins = 4\n[disk]\nT_g_K = 100\nn_g_m3 = 1e14\n[collisions]\nepsilon = 0.5\n' > "$dir/disk.ini"
+  "$bin" steady "$dir/disk.ini" -o "$dir/d.h5" > /dev/null 2>&1
+  for f in p v s d; do
     nd=$(h5dump -A "$dir/$f.h5" 2>/dev/null | grep -c 'DATASET "')
     nu=$(h5dump -A "$dir/$f.h5" 2>/dev/null | grep -c 'ATTRIBUTE "units"')
     [ "$nd" -gt 0 ] && [ "$nu" -eq "$nd" ] && pass "$f.h5: units on all $nd datasets" ||

@@ -397,6 +397,12 @@ static void test_pairs_rules(void) {
   for (int j = 0; j < 4; j++) ok &= scalar(&pr, sc[j]) == scalar(&br, sc[j]);
   CHECK(ok, "the scalars do not depend on output.pairs; bounce_pair_fraction = bouncing rows / "
         "21", "%d of 21 bounce, %g", mixed, scalar(&pr, sc[0]));
+  int first = -1, sticky = 0;
+  for (int k = 0; k < 6; k++)
+    if (cell(&br, k, "bounce_self") == 0) sticky++, first = first < 0 ? k : first;
+  CHECK(sticky >= 2 && sticky < 6 && scalar(&br, "sigma_stick_self_m") == cell(&br, first, "sigma_m"),
+        "sigma_stick_self_m: the smallest bin with bounce_self = 0", "%d of 6 stick to "
+        "themselves, the first is bin %d, %g m", sticky, first + 1, scalar(&br, "sigma_stick_self_m"));
   dg_record_free(&pr);
   /* output.species: the pairs of selected bins only; the scalars still over all bins */
   a = run("steady", scene(SIX, 2, ov), &sr);
