@@ -19,13 +19,13 @@ int dg_sticking_create(struct dg_sticking *st, const struct dg_material_params *
     return dg_error_set(DG_EFAIL, "out of memory for the %d x %d sticking matrix", K, K);
   }
   for (int k = 0; k < K; k++)
-    for (int i = 0; i < K; i++) {
-      size_t e = (size_t)k * K + i;
+    for (int i = k; i < K; i++) { /* pairs k <= i, mirrored: the matrix is symmetric */
+      size_t e = (size_t)k * K + i, f = (size_t)i * K + k;
       double W = dg_astro_wad(mt->chi_J_m2, mt->Y_Pa, mt->nu, sigma_m[k], sigma_m[i]); /* Eq. Wad */
       double T = dg_pair_T_eff(m_kg[k], m_kg[i], T_J[k], T_J[i]);
-      st->W_ad_J[e] = W, st->T_eff_J[e] = T;
-      st->bounce[e] = T > W;           /* Eq. cond for the pair */
-      st->f_stick[e] = -expm1(-W / T); /* docs/corrections.md §15 */
+      st->W_ad_J[e] = st->W_ad_J[f] = W, st->T_eff_J[e] = st->T_eff_J[f] = T;
+      st->bounce[e] = st->bounce[f] = T > W;           /* Eq. cond for the pair */
+      st->f_stick[e] = st->f_stick[f] = -expm1(-W / T); /* docs/corrections.md §15 */
     }
   return DG_OK;
 }
