@@ -35,6 +35,9 @@ static int require_steady(const struct dg_scene *s) {
 static int require_evolve(const struct dg_scene *s) {
   int st = require_theory(s);
   if (!st && dg_disk_mode(s)) st = dg_scene_require(s, "evolve.t_end");
+  if (!st && s->output.pairs)
+    st = dg_scene_fail(s, "output.pairs", "evolve writes a time series; the sticking matrix is "
+                       "steady's (docs/sticking.md)");
   return st;
 }
 

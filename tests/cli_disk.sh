@@ -23,7 +23,7 @@ bins = 16'
 printf '%s\n%s\n' "$P" "$G" > "$dir/good.ini"
 out=$("$bin" steady "$dir/good.ini" 2>"$dir/err"); rc=$?
 hdr=$(printf '%s\n' "$out" | grep -v '^#' | head -n 1)
-if [ "$rc" -eq 0 ] && [ "$hdr" = "$(printf 'k\tsigma_m\tm_kg\tn_m3\tT_K\tT_over_T_g\ttau_s')" ] &&
+if [ "$rc" -eq 0 ] && [ "$hdr" = "$(printf 'k\tsigma_m\tm_kg\tn_m3\tT_K\tT_over_T_g\ttau_s\tW_ad_self_J\tf_stick_self\tbounce_self')" ] &&
    [ "$(printf '%s\n' "$out" | grep -v '^#' | wc -l)" -eq 17 ] &&
    printf '%s\n' "$out" | grep -q '^# time_unit_s = ' &&
    printf '%s\n' "$out" | grep -q '^# temperature_unit_K = 280$'; then
@@ -134,3 +134,8 @@ out=$("$bin" evolve "$dir/bad.ini" collisions.model=viscoelastic material.A_s=1e
 if [ "$rc" -eq 1 ] && printf '%s' "$out" | grep -qF "beyond the series' range s <= 0.7: use collisions.viscoelastic = exact"; then
   pass "evolve beyond the series' range names the cause and the fix"
 else fail "evolve beyond the series' range" "rc=$rc msg='$out'"; fi
+# output.pairs is steady's: evolve refuses it, naming the key
+out=$("$bin" evolve "$dir/good.ini" evolve.t_end=10 output.pairs=1 2>&1 >/dev/null); rc=$?
+if [ "$rc" -eq 2 ] && printf '%s' "$out" | grep -qF "command line: output.pairs: evolve writes a time series"; then
+  pass "evolve refuses output.pairs"
+else fail "evolve refuses output.pairs" "rc=$rc msg='$out'"; fi
