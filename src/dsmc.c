@@ -56,10 +56,13 @@ static void *big_alloc(size_t size) {
   return p;
 }
 
+#define INIT_BATCH 256 /* grains drawn at a time by init_velocities */
 
-/* Initial velocities: Maxwellian at T0 from the INIT stream of each grain; then, per species
- * with N_k >= 2, the mean removed and the temperature scaled to T0 exactly. Two passes over
- * the fixed chunks (sums per chunk, then per species in chunk order: deterministic). */
+/* Initial velocities: Maxwellian at T0 from the INIT stream of each grain (dg_maxwell_one,
+ * drawn INIT_BATCH grains at a time by dg_maxwell_fill, the grains it leaves by
+ * dg_maxwell_one itself); then, per species with N_k >= 2, the mean removed and the
+ * temperature scaled to T0 exactly. Two passes over the fixed chunks (sums per chunk, then
+ * per species in chunk order: deterministic). */
 static void init_velocities(struct dg_dsmc *d, double T0) {
   struct dg_rng rng = rng_of(d);
   double *cs = calloc(d->nchunk * 4, sizeof *cs), *sp = calloc((size_t)d->K * 5, sizeof *sp);
@@ -70,22 +73,26 @@ static void init_velocities(struct dg_dsmc *d, double T0) {
 #pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
   for (uint64_t ch = 0; ch < d->nchunk; ch++) {
     int j = d->ch_sp[ch];
-    double sd = sqrt(T0 / d->m[j]), s[4] = {0, 0, 0, 0};
-    for (uint64_t a = d->ch_lo[ch], hi = chunk_end(d, ch); a < hi; a++) {
-      uint32_t w[4];
-      double z[4];
-      dg_rng_block(&rng, a, 0, DG_RNG_INIT, w);
-      dg_normal2(w[0], w[1], &z[0], &z[1]);
-      dg_normal2(w[2], w[3], &z[2], &z[3]);
-      for (int c = 0; c < 3; c++) {
-        float v = (float)(sd * z[c]);
-        d->g[a].v[c] = v;
-        s[c] += v, s[3] += (double)v * v;
+    double sd = sqrt(T0 / d->m[j]), s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    uint32_t w[4][INIT_BATCH];
+    float v[3][INIT_BATCH];
+    uint8_t ok[INIT_BATCH];
+    for (uint64_t a0 = d->ch_lo[ch], hi = chunk_end(d, ch); a0 < hi; a0 += INIT_BATCH) {
+      int n = hi - a0 < INIT_BATCH ? (int)(hi - a0) : INIT_BATCH;
+      dg_rng_fill(&rng, a0, n, 0, DG_RNG_INIT, w[0], w[1], w[2], w[3]);
+      if (sd > 0) dg_maxwell_fill(n, sd, w[0], w[1], w[2], w[3], v[0], v[1], v[2], ok);
+      else memset(ok, 0, (size_t)n);
+      for (int i = 0; i < n; i++) {
+        float u[3] = {v[0][i], v[1][i], v[2][i]};
+        if (!ok[i]) dg_maxwell_one(w[0][i], w[1][i], w[2][i], w[3][i], sd, u);
+        struct dg_grain *g = d->g + a0 + i;
+        g->v[0] = u[0], g->v[1] = u[1], g->v[2] = u[2], g->tick = 0;
+        s0 += u[0], s3 += (double)u[0] * u[0];
+        s1 += u[1], s3 += (double)u[1] * u[1];
+        s2 += u[2], s3 += (double)u[2] * u[2];
       }
-      d->g[a].tick = 0;
     }
-    if (cs)
-      for (int c = 0; c < 4; c++) cs[4 * ch + c] = s[c];
+    if (cs) cs[4 * ch] = s0, cs[4 * ch + 1] = s1, cs[4 * ch + 2] = s2, cs[4 * ch + 3] = s3;
   }
   if (!cs) return;
   for (uint64_t ch = 0; ch < d->nchunk; ch++)

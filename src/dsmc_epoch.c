@@ -101,14 +101,22 @@ int dg_dsmc_sort_range(struct dg_dsmc *d, int p, int j, uint8_t *cls) {
   }
   uint32_t s = 0;
   for (int c = 0; c < L; c++) b[c] = lo + s, next[c] = s, s += cnt[c], end[c] = s;
+  /* the cycle through each misplaced x: its grain goes to the next free place of its class,
+   * the grain found there takes its turn, until one of class c comes back to x (held in a
+   * register meanwhile; the class bytes too, so that no wide load of skip_class follows a
+   * narrow store to the same bytes) */
   for (int c = 0; c < L; c++)
-    for (;;) {
-      uint32_t x = next[c] = skip_class(cls, next[c], end[c], c);
-      if (x >= end[c]) break;
-      int e = cls[x];
-      uint32_t t = next[e]++;
-      grain_swap(g, x, t);
-      cls[x] = cls[t], cls[t] = (uint8_t)e;
+    for (uint32_t x = skip_class(cls, next[c], end[c], c); x < end[c];
+         x = skip_class(cls, x + 1, end[c], c)) {
+      struct dg_grain held = g[x];
+      for (int e = cls[x]; e != c;) {
+        uint32_t t = next[e]++;
+        struct dg_grain here = g[t];
+        int f = cls[t];
+        g[t] = held, cls[t] = (uint8_t)e;
+        held = here, e = f;
+      }
+      g[x] = held, cls[x] = (uint8_t)c;
     }
   return raised;
 }

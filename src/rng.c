@@ -104,25 +104,37 @@ void dg_rng_fill(const struct dg_rng *r, uint64_t index0, int n, uint32_t sub, u
   DG_SIMD_CALL(fill_loop, (key0, key1, index0, i0, n, sub, purpose, o0, o1, o2, o3));
 }
 
-static inline float as_float(uint32_t u) {
-  float f;
-  memcpy(&f, &u, 4);
-  return f;
-}
-static inline uint32_t as_uint(float f) {
-  uint32_t u;
-  memcpy(&u, &f, 4);
-  return u;
-}
+/* The bits of a float or double as an integer of the same size, and back. */
+#define BIT_CAST(name, from, to)                                                            \
+  static inline to name(from x) {                                                           \
+    to y;                                                                                   \
+    memcpy(&y, &x, sizeof y);                                                               \
+    return y;                                                                               \
+  }
+BIT_CAST(as_float, uint32_t, float)
+BIT_CAST(as_uint, float, uint32_t)
+BIT_CAST(as_double, uint64_t, double)
+BIT_CAST(as_u64, double, uint64_t)
+#undef BIT_CAST
+/* m with x = 2^e m, m in [sqrt(1/2), sqrt 2), for a positive normal x of type T (bits U,
+ * mantissa of MB bits, exponent bias BIAS), without branches. */
+#define SPLIT_SQRT2(name, T, U, as_U, as_T, MB, BIAS, SQRT2)                                \
+  static inline T name(T x, int *e) {                                                       \
+    U b = as_U(x);                                                                          \
+    T m = as_T((b & (((U)1 << MB) - 1)) | ((U)BIAS << MB));                                 \
+    int big = m > SQRT2;                                                                    \
+    *e = (int)((b >> MB) & (2 * BIAS + 1)) - BIAS + big;                                    \
+    return big ? (T)0.5 * m : m;                                                            \
+  }
+SPLIT_SQRT2(split_f, float, uint32_t, as_uint, as_float, 23, 127, 1.41421356f)
+SPLIT_SQRT2(split_d, double, uint64_t, as_u64, as_double, 52, 1023, 1.4142135623730951)
+#undef SPLIT_SQRT2
+
 /* ln x for a positive normal float: x = 2^e m, m in [sqrt(1/2), sqrt 2), and
  * ln m = 2 atanh z = 2 (z + z^3/3 + ... + z^9/9), z = (m-1)/(m+1), |z| < 0.172 (error 1e-9). */
 static inline float ln_poly(float x) {
-  uint32_t b = as_uint(x);
-  int e = (int)((b >> 23) & 0xff) - 127;
-  float m = as_float((b & 0x7fffffu) | 0x3f800000u);
-  int big = m > 1.41421356f;
-  m = big ? 0.5f * m : m;
-  e += big;
+  int e;
+  float m = split_f(x, &e);
   float z = (m - 1) / (m + 1), z2 = z * z;
   float p = 2 * z * (1 + z2 * (1.f / 3 + z2 * (1.f / 5 + z2 * (1.f / 7 + z2 * (1.f / 9)))));
   return (float)e * 0.693147181f + p;
@@ -153,6 +165,76 @@ DG_SIMD_FORMS(normals, (int n, const uint32_t *restrict u, const uint32_t *restr
 void dg_normals_fill(int n, const uint32_t *restrict u, const uint32_t *restrict v,
                      float *restrict z0, float *restrict z1) {
   DG_SIMD_CALL(normals, (n, u, v, z0, z1));
+}
+
+/* ln x for x in (2^-33, 1), relative error below 1e-15: x = 2^e m, m in [sqrt(1/2), sqrt 2),
+ * f = m - 1 (exact), ln m = 2 atanh s = 2 (s + s^3/3 + ... + s^21/21), s = f / (2 + f),
+ * |s| < 0.172 (the next term is below 1e-18 of the sum); e ln 2 in two parts (the first
+ * exact for |e| < 2^11). */
+static inline double ln_poly_d(double x) {
+  int e;
+  double m = split_d(x, &e);
+  double f = m - 1, s = f / (2 + f), s2 = s * s;
+  double p = s2 * (1. / 3 + s2 * (1. / 5 + s2 * (1. / 7 + s2 * (1. / 9 + s2 * (1. / 11 + s2 *
+             (1. / 13 + s2 * (1. / 15 + s2 * (1. / 17 + s2 * (1. / 19 + s2 * (1. / 21))))))))));
+  double de = (double)e;
+  return de * 6.93147180369123816490e-01 + (de * 1.90821492927058770002e-10 + (2 * s + 2 * s * p));
+}
+/* cos and sin of phi in [0, 2 pi], absolute error below 1e-15: phi = q pi/2 + r, |r| <= pi/4
+ * (pi/2 in three parts, the first two with 33 bits: q times them is exact, and so is
+ * phi - q pio2_1), Taylor series to r^17 and r^16 (the next terms are below 1e-18). */
+static inline void sincos_d(double phi, double *cs, double *sn) {
+  int q = (int)(phi * 0.63661977236758134308 + 0.5);
+  double dq = (double)q;
+  double r = ((phi - dq * 1.57079632673412561417e+00) - dq * 6.07710050630396597660e-11) -
+             dq * 2.02226624879595063154e-21;
+  double r2 = r * r;
+  double s = r + r * r2 * (-1. / 6 + r2 * (1. / 120 + r2 * (-1. / 5040 + r2 * (1. / 362880 + r2 *
+             (-1. / 39916800 + r2 * (1. / 6227020800. + r2 * (-1. / 1307674368000. + r2 *
+             (1. / 355687428096000.))))))));
+  double c = 1 - 0.5 * r2 + r2 * r2 * (1. / 24 + r2 * (-1. / 720 + r2 * (1. / 40320 + r2 *
+             (-1. / 3628800 + r2 * (1. / 479001600 + r2 * (-1. / 87178291200. + r2 *
+             (1. / 20922789888000.)))))));
+  int k = q & 3;
+  *cs = k == 0 ? c : k == 1 ? -s : k == 2 ? -c : s;
+  *sn = k == 0 ? s : k == 1 ? c : k == 2 ? -s : -c;
+}
+/* (float) x where every value within h of x rounds to the same float; else ok = 0. */
+static inline float certain_float(double x, double h, int *ok) {
+  float lo = (float)(x - h), hi = (float)(x + h);
+  *ok &= as_uint(lo) == as_uint(hi);
+  return lo;
+}
+
+static inline __attribute__((always_inline)) void
+maxwell_body(int n, double sd, const uint32_t *restrict w0, const uint32_t *restrict w1,
+             const uint32_t *restrict w2, const uint32_t *restrict w3, float *restrict v0,
+             float *restrict v1, float *restrict v2, uint8_t *restrict ok) {
+#pragma omp simd
+  for (int i = 0; i < n; i++) {
+    /* as dg_normal2: rad = sqrt(-2 ln u), phi = 2 pi u' with the uniforms of dg_u01 */
+    double ra = sqrt(-2.0 * ln_poly_d(dg_u01(w0[i]))), rb = sqrt(-2.0 * ln_poly_d(dg_u01(w2[i])));
+    double ca, sa, cb, sb;
+    sincos_d(6.283185307179586 * dg_u01(w1[i]), &ca, &sa);
+    sincos_d(6.283185307179586 * dg_u01(w3[i]), &cb, &sb);
+    double xa = sd * ra, xb = sd * rb, x0 = sd * (ra * ca), x1 = sd * (ra * sa), x2 = sd * (rb * cb);
+    int good = 1;
+    v0[i] = certain_float(x0, 0x1p-40 * fabs(x0) + 0x1p-46 * xa, &good);
+    v1[i] = certain_float(x1, 0x1p-40 * fabs(x1) + 0x1p-46 * xa, &good);
+    v2[i] = certain_float(x2, 0x1p-40 * fabs(x2) + 0x1p-46 * xb, &good);
+    ok[i] = (uint8_t)good;
+  }
+}
+DG_SIMD_FORMS(maxwell,
+              (int n, double sd, const uint32_t *restrict w0, const uint32_t *restrict w1,
+               const uint32_t *restrict w2, const uint32_t *restrict w3, float *restrict v0,
+               float *restrict v1, float *restrict v2, uint8_t *restrict ok),
+              (n, sd, w0, w1, w2, w3, v0, v1, v2, ok))
+void dg_maxwell_fill(int n, double sd, const uint32_t *restrict w0, const uint32_t *restrict w1,
+                     const uint32_t *restrict w2, const uint32_t *restrict w3,
+                     float *restrict v0, float *restrict v1, float *restrict v2,
+                     uint8_t *restrict ok) {
+  DG_SIMD_CALL(maxwell, (n, sd, w0, w1, w2, w3, v0, v1, v2, ok));
 }
 
 /* Random123's kat_vectors: philox4x32-10 of counter 0, key 0. */

@@ -62,6 +62,17 @@ static inline void dg_normal2(uint32_t w0, uint32_t w1, double *z0, double *z1) 
   *z1 = rad * sin(phi);
 }
 
+/* The initial velocity of a grain from the four words of its block: the three components
+ * (float)(sd z_c) of the normals z_0, z_1 (dg_normal2 of words 0, 1) and z_2 (the first of
+ * words 2, 3), as libm computes them. */
+static inline void dg_maxwell_one(uint32_t w0, uint32_t w1, uint32_t w2, uint32_t w3, double sd,
+                                  float v[3]) {
+  double z[4];
+  dg_normal2(w0, w1, &z[0], &z[1]);
+  dg_normal2(w2, w3, &z[2], &z[3]);
+  for (int c = 0; c < 3; c++) v[c] = (float)(sd * z[c]);
+}
+
 /* cos and sin of the angle 2 pi v / 2^32, branch-free (the vectoriser's form): quadrant q
  * from the top two bits, the angle q pi/2 + pi/4 + t with t in [-pi/4, pi/4) from the
  * other 30; Taylor series to t^9 and t^8 (error 2e-8). */
@@ -96,6 +107,16 @@ void dg_rng_fill(const struct dg_rng *r, uint64_t index0, int n, uint32_t sub, u
                  uint32_t *restrict o3);
 void dg_normals_fill(int n, const uint32_t *restrict u, const uint32_t *restrict v,
                      float *restrict z0, float *restrict z1);
+/* dg_maxwell_fill: v_c[i] = dg_maxwell_one(w0[i], w1[i], w2[i], w3[i], sd) bit for bit where
+ * ok[i] = 1, sd > 0. Vectorised: log, sin and cos by double-precision polynomials, whose
+ * result x differs from libm's by far less than the margin h = 2^-40 |x| + 2^-46 sd rad
+ * (rad the Box-Muller radius); a component is taken when x - h and x + h round to the same
+ * float, which then is libm's float too (rounding is monotone). ok[i] = 0 (8 grains in 10^5):
+ * the caller computes that grain with dg_maxwell_one. */
+void dg_maxwell_fill(int n, double sd, const uint32_t *restrict w0, const uint32_t *restrict w1,
+                     const uint32_t *restrict w2, const uint32_t *restrict w3,
+                     float *restrict v0, float *restrict v1, float *restrict v2,
+                     uint8_t *restrict ok);
 
 /* Self-check of the Philox implementation against Random123's known-answer vector (kat):
  * returns 0 when it matches. */

@@ -76,6 +76,40 @@ static void test_rng(void) {
         "rng normals moments", "mean %.2e var-1 %.2e kurt-3 %.2e (n %d)", s1, s2 - 1, s4 - 3, M);
 }
 
+/* The vectorised initial velocities (dg_maxwell_fill) against libm's (dg_maxwell_one), bit
+ * for bit, in both forms (simd.h), for 2^20 grains of each of four scales sd; and the share
+ * of grains left to libm (ok = 0), expected near 6 2^-40 2^23 = 5e-5 (three components, a
+ * float boundary within the margin): below 1e-3, or the fast path is not the one taken. */
+static void test_maxwell(void) {
+  struct dg_rng r;
+  dg_rng_init(&r, 77);
+  enum { N = 4096, REPS = 256 };
+  static uint32_t w[4][N];
+  static float v[3][N];
+  static uint8_t ok[N];
+  const double sds[4] = {1, 0.37, 3.1e-3, 41};
+  for (int u = 1; u >= 0; u--) {
+    dg_simd_portable(u);
+    long bad = 0, left = 0, n = 0;
+    for (int rep = 0; rep < REPS; rep++) {
+      double sd = sds[rep % 4];
+      dg_rng_fill(&r, (uint64_t)rep * N, N, 0, DG_RNG_TEST, w[0], w[1], w[2], w[3]);
+      dg_maxwell_fill(N, sd, w[0], w[1], w[2], w[3], v[0], v[1], v[2], ok);
+      for (int i = 0; i < N; i++, n++) {
+        float want[3];
+        dg_maxwell_one(w[0][i], w[1][i], w[2][i], w[3][i], sd, want);
+        left += !ok[i];
+        if (ok[i]) bad += memcmp(want, (float[3]){v[0][i], v[1][i], v[2][i]}, sizeof want) != 0;
+      }
+    }
+    CHECK(bad == 0 && left < 1e-3 * n,
+          u ? "initial velocities = libm (portable form, bit for bit)"
+            : "initial velocities = libm (default form, bit for bit)",
+          "%ld of %ld grains differ, %ld left to libm", bad, n, left);
+  }
+  dg_simd_portable(0);
+}
+
 /* ---- one collision ------------------------------------------------------------------ */
 static void test_collision(void) {
   float va[3] = {0.7385f, -1.2043f, 0.3311f}, vb[3] = {-0.5127f, 0.2219f, 1.0937f};
@@ -508,6 +542,7 @@ static void test_portable(void) {
 int main(void) {
   LONG = getenv("DG_LONG") && atoi(getenv("DG_LONG"));
   test_rng();
+  test_maxwell();
   test_collision();
   test_thermostat(DG_THERMO_EXACT, "exact");
   test_thermostat(DG_THERMO_GAUSSIAN, "gaussian");
