@@ -8,6 +8,7 @@
 
 #include "check.h"
 #include "dsmc.h"
+#include "dsmc_priv.h"
 #include "rng.h"
 #include "simd.h"
 
@@ -108,6 +109,56 @@ static void test_maxwell(void) {
           "%ld of %ld grains differ, %ld left to libm", bad, n, left);
   }
   dg_simd_portable(0);
+}
+
+/* The epoch's class sort (dg_dsmc_sort_range) against the plain in-place American flag sort
+ * (one swap at a time, the class bytes re-read), grain for grain: the order it leaves is what
+ * every later candidate draws from, so a sort that leaves another order (still sorted)
+ * changes every DSMC result. On the 1e5 monomers (of 1.2e5 grains) of N1 = 1e5, shuffled. */
+static void test_sort(void) {
+  struct sys y;
+  if (sys_make(&y, NULL, "dsmc.N1=1e5", NULL)) return;
+  struct dg_dsmc *d = y.d;
+  uint32_t lo = d->plo[0], n = d->phi[0] - lo;
+  struct dg_grain *g = d->g + lo, *ref = malloc(n * sizeof *ref);
+  uint8_t *cls = malloc(n + 8), *rc = malloc(n);
+  struct dg_rng r;
+  dg_rng_init(&r, 5);
+  for (uint32_t x = n - 1; x > 0; x--) { /* Fisher-Yates */
+    uint32_t w[4];
+    dg_rng_block(&r, x, 0, DG_RNG_TEST, w);
+    uint32_t t = dg_uint_below(w[0], x + 1);
+    struct dg_grain h = g[x];
+    g[x] = g[t], g[t] = h;
+  }
+  memcpy(ref, g, n * sizeof *ref);
+  uint32_t next[L] = {0}, end[L], s = 0, above = 0;
+  const float *tt = d->pT;
+  for (uint32_t x = 0; x < n; x++) {
+    const float *v = ref[x].v;
+    float q = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    int c = (tt[0] < q) + (tt[1] < q) + (tt[2] < q) + (tt[3] < q);
+    above += c == L, rc[x] = (uint8_t)c, next[c]++;
+  }
+  for (int c = 0; c < L; c++) end[c] = s + next[c], next[c] = s, s = end[c];
+  for (int c = 0; c < L; c++)
+    for (;;) {
+      uint32_t x = next[c];
+      while (x < end[c] && rc[x] == c) x++;
+      next[c] = x;
+      if (x >= end[c]) break;
+      int e = rc[x];
+      uint32_t t = next[e]++;
+      struct dg_grain h = ref[x];
+      ref[x] = ref[t], ref[t] = h;
+      rc[x] = rc[t], rc[t] = (uint8_t)e;
+    }
+  int raised = dg_dsmc_sort_range(d, 0, 0, cls);
+  CHECK(!above && !raised && memcmp(g, ref, n * sizeof *ref) == 0,
+        "class sort = plain American flag sort (grain for grain)", "%u grains, %u above the top",
+        n, above);
+  free(ref), free(cls), free(rc);
+  sys_free(&y);
 }
 
 /* ---- one collision ------------------------------------------------------------------ */
@@ -543,6 +594,7 @@ int main(void) {
   LONG = getenv("DG_LONG") && atoi(getenv("DG_LONG"));
   test_rng();
   test_maxwell();
+  test_sort();
   test_collision();
   test_thermostat(DG_THERMO_EXACT, "exact");
   test_thermostat(DG_THERMO_GAUSSIAN, "gaussian");
