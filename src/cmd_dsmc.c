@@ -30,13 +30,35 @@ static void progress(const struct dg_dsmc *d, double t_end, double el) {
           el > 0 ? d->st.collisions / el * 1e-6 : 0.0, eta);
 }
 
+/* Disk scenes: the measured sticking matrix of the kept bins over the averaging window,
+ * sticking/{f_stick_dsmc, collisions, f_stick_theory}[k][i], with the bins' numbers,
+ * diameters and masses (docs/dsmc.md, Disk scenes). */
+static int write_sticking(struct dg_h5 *h, const struct dg_dsmc_result *res) {
+  const struct dg_dsmc_disk *dd = res->disk;
+  int K = res->K;
+  double *b = malloc(3 * K * sizeof *b);
+  if (!b) return dg_error_set(DG_EFAIL, "out of memory");
+  for (int j = 0; j < K; j++)
+    b[j] = res->bin[j], b[K + j] = dd->bins.sigma_m[res->bin[j] - 1],
+    b[2 * K + j] = dd->bins.m_kg[res->bin[j] - 1];
+  int st = dg_h5_matrix_double(h, "sticking/f_stick_dsmc", K, K, dd->f_dsmc);
+  if (!st) st = dg_h5_matrix_double(h, "sticking/collisions", K, K, dd->coll);
+  if (!st) st = dg_h5_matrix_double(h, "sticking/f_stick_theory", K, K, dd->f_theory);
+  if (!st) st = dg_h5_column_double(h, "sticking/bin", K, b);
+  if (!st) st = dg_h5_column_double(h, "sticking/sigma_m", K, b + K);
+  if (!st) st = dg_h5_column_double(h, "sticking/m_kg", K, b + 2 * K);
+  free(b);
+  return st;
+}
+
 /* The time series (observables/), the steady-state table of the record (steady/<column>:
  * means, errors, n_eff, flags, theory) and the run's counts. */
 static int write_h5(const char *path, const struct dg_scene *s, const struct dg_dsmc_result *res,
                     const struct dg_record *rec) {
   const struct dg_dsmc *d = res->d;
+  const struct dg_dsmc_disk *dd = res->disk;
   int ncol = 0, ns = res->ns;
-  for (int j = 0; j < d->K; j++) ncol += dg_scene_species_selected(s, j + 1);
+  for (int j = 0; j < d->K; j++) ncol += dg_scene_species_selected(s, res->bin[j]);
   int *sp = malloc((ncol ? ncol : 1) * sizeof *sp);
   double *time = malloc(ns * sizeof *time);
   double *v = malloc((size_t)ns * (ncol ? ncol : 1) * sizeof *v);
@@ -44,18 +66,29 @@ static int write_h5(const char *path, const struct dg_scene *s, const struct dg_
     free(sp), free(time), free(v);
     return dg_error_set(DG_EFAIL, "out of memory");
   }
+  int *col = malloc((ncol ? ncol : 1) * sizeof *col); /* species index of each column */
+  if (!col) {
+    free(sp), free(time), free(v);
+    return dg_error_set(DG_EFAIL, "out of memory");
+  }
   for (int j = 0, c = 0; j < d->K; j++)
-    if (dg_scene_species_selected(s, j + 1)) sp[c++] = j + 1;
-  for (int i = 0; i < ns; i++) time[i] = s->dsmc.t_end * i / (ns - 1);
+    if (dg_scene_species_selected(s, res->bin[j])) col[c] = j, sp[c++] = res->bin[j];
+  /* disk scenes: times in s, temperatures in K */
+  double tu = dd ? dd->bins.time_s : 1, Tu = dd ? dd->bins.T_g_K : 1;
+  for (int i = 0; i < ns; i++) time[i] = s->dsmc.t_end * i / (ns - 1) * tu;
   struct dg_h5 *h;
   int st = dg_h5_open(&h, path, "dsmc", s);
   for (int which = 0; !st && which < 2; which++) {
     const double *src = which ? res->a2 : res->T;
     if (which && !s->output.a2) break;
+    double u = which ? 1 : Tu;
     for (int i = 0; i < ns; i++)
-      for (int c = 0; c < ncol; c++) v[(size_t)i * ncol + c] = src[(size_t)i * res->K + sp[c] - 1];
-    st = dg_h5_observable(h, which ? "a2" : "temperature", ns, time, ncol, sp, v, NULL);
+      for (int c = 0; c < ncol; c++) v[(size_t)i * ncol + c] = src[(size_t)i * res->K + col[c]] * u;
+    static const char *const si_T[] = {"s", "K"}, *const si_a2[] = {"s", "1 (Sonine coefficient)"};
+    st = dg_h5_observable(h, which ? "a2" : "temperature", ns, time, ncol, sp, v,
+                          !dd ? NULL : which ? si_a2 : si_T);
   }
+  free(col);
   if (!st && d->coll_pairs) {
     /* collisions by species pair i <= k: one row at t_end, columns coded i * 65536 + k */
     int np = d->K * (d->K + 1) / 2, c = 0;
@@ -64,17 +97,22 @@ static int write_h5(const char *path, const struct dg_scene *s, const struct dg_
     if (code && cnt) {
       for (int i = 0; i < d->K; i++)
         for (int k = i; k < d->K; k++, c++)
-          code[c] = (i + 1) * 65536 + k + 1, cnt[c] = (double)d->coll_pairs[(size_t)i * d->K + k];
-      st = dg_h5_observable(h, "collisions_by_pair", 1, &te, np, code, cnt, NULL);
+          code[c] = res->bin[i] * 65536 + res->bin[k],
+          cnt[c] = (double)d->coll_pairs[(size_t)i * d->K + k];
+      te *= tu;
+      static const char *const si_n[] = {"s", "1 (collisions)"};
+      st = dg_h5_observable(h, "collisions_by_pair", 1, &te, np, code, cnt, dd ? si_n : NULL);
     }
     free(code), free(cnt);
   }
   if (!st) st = dg_record_h5_table(h, rec, "steady");
+  if (!st && dd) st = write_sticking(h, res);
   if (!st) st = dg_h5_attr_double(h, "seed", (double)s->dsmc.seed);
   if (!st) st = dg_h5_attr_double(h, "collisions", (double)d->st.collisions);
   if (!st) st = dg_h5_attr_double(h, "candidates", (double)d->st.candidates);
   if (!st) st = dg_h5_attr_double(h, "wall_s", res->wall_s);
-  if (!st) st = dg_h5_attr_string(h, "units", "reduced: k_B = 1, m1, sigma1, T_g as given");
+  if (!st) st = dg_h5_attr_string(h, "units", dd ? "SI (disk units: names carry them)"
+                                                   : "reduced: k_B = 1, m1, sigma1, T_g as given");
   if (h) {
     int cs = dg_h5_close(h, !st);
     if (!st) st = cs;
@@ -83,12 +121,16 @@ static int write_h5(const char *path, const struct dg_scene *s, const struct dg_
   return st;
 }
 
-/* The summary into the record: scalars, then one row per selected species. */
+/* The summary into the record: scalars, then one row per selected species. Disk scenes:
+ * times in s (names _s), temperatures in K (_K), the unit scales, the bins kept and dropped,
+ * the sticking deviations, and the bins' SI columns. */
 static void fill_record(struct dg_record *f, const struct dg_scene *s,
                         const struct dg_dsmc_result *res) {
   const struct dg_dsmc *d = res->d;
-  double wall = res->wall_s, eng = res->engine_s;
+  const struct dg_dsmc_disk *dd = res->disk;
+  double wall = res->wall_s, eng = res->engine_s, tu = dd ? dd->bins.time_s : 1;
   uint64_t coll = d->st.collisions;
+#define TIME(name, v) dg_record_num(f, dd ? name "_s" : name, (v) * tu)
   dg_record_num(f, "seed", (double)s->dsmc.seed);
   dg_record_num(f, "threads", d->threads);
   dg_record_text(f, "thermostat", d->thermostat == DG_THERMO_EXACT   ? "exact"
@@ -96,14 +138,33 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
                                                                      : "gaussian");
   dg_record_num(f, "N", (double)d->N);
   dg_record_num(f, "K", d->K);
-  dg_record_num(f, "T_g", d->T_g);
-  dg_record_num(f, "t", d->t);
-  dg_record_num(f, "transient", s->dsmc.transient);
+  if (dd) {
+    dg_disk_record_units(f, &dd->bins);
+    dg_record_num(f, "bins", dd->bins.K);
+    dg_record_num(f, "bins_kept", d->K);
+    dg_record_num(f, "bins_dropped", dd->dropped);
+    /* the record's text holds DG_RECORD_NAME - 1 characters: longer lists end in ",..." */
+    char t[DG_RECORD_NAME];
+    size_t n = strlen(dd->dropped_list), cut = sizeof t - 5;
+    if (n < sizeof t) {
+      snprintf(t, sizeof t, "%s", n ? dd->dropped_list : "none");
+    } else {
+      while (cut > 0 && dd->dropped_list[cut] != ',') cut--;
+      snprintf(t, sizeof t, "%.*s,...", (int)cut, dd->dropped_list);
+    }
+    dg_record_text(f, "dropped_bins", t);
+    dg_record_num(f, "min_grains", s->dsmc.min_grains);
+  } else {
+    dg_record_num(f, "T_g", d->T_g);
+  }
+  TIME("t", d->t);
+  TIME("transient", s->dsmc.transient);
   dg_record_num(f, "samples", res->ns);
-  dg_record_num(f, "sample_interval", res->dt_sample);
+  TIME("sample_interval", res->dt_sample);
   dg_record_num(f, "samples_averaged", res->n);
-  dg_record_num(f, "window", res->window);
-  dg_record_num(f, "tau_slow", res->tau_slow);
+  TIME("window", res->window);
+  TIME("tau_slow", res->tau_slow);
+#undef TIME
   dg_record_num(f, "window_over_tau_slow", res->window / res->tau_slow);
   dg_record_num(f, "errors_flagged", res->flagged);
   dg_record_num(f, "errors_reliable", res->flagged == 0);
@@ -141,13 +202,48 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
     dg_record_num(f, "theory_max_rel_dev_k1_10", res->devmax);
     dg_record_num(f, "theory_max_rel_dev_k", res->kdev);
   }
+  if (dd && !res->interrupted) {
+    /* measured sticking against 1 - exp(-W_ad/T_eff), pairs with >= DG_DSMC_STICK_MIN
+     * collisions in the window */
+    char where[32];
+    dg_record_num(f, "stick_pairs_compared", dd->compared);
+    dg_record_num(f, "stick_max_abs_dev", dd->dev_abs);
+    snprintf(where, sizeof where, "%d-%d", dd->abs_k, dd->abs_i);
+    dg_record_text(f, "stick_max_abs_dev_pair", dd->compared ? where : "none");
+    dg_record_num(f, "stick_max_dev_binomial", dd->dev_z);
+    snprintf(where, sizeof where, "%d-%d", dd->z_k, dd->z_i);
+    dg_record_text(f, "stick_max_dev_binomial_pair", dd->compared ? where : "none");
+  }
+  int a2 = s->output.a2;
+  if (dd) {
+    static const char *const col[] = {"k",          "sigma_m", "m_kg",       "n_m3",
+                                       "N_k",        "T_K",     "T_K_err",    "T_k_neff",
+                                       "T_over_T_g", "a2",      "a2_err",     "T_K_theory",
+                                       "T_k_rel_dev", "err_flag", "tau_s"};
+    static const char *const fmt[] = {"%.17g", "%.9g", "%.9g", "%.9g", "%.17g",
+                                       "%.9g",  "%.3g", "%.3g", "%.9g", "%.6g",
+                                       "%.3g",  "%.9g", "%.4g", "%.17g", "%.6g"};
+    for (int c = 0; c < 15; c++) dg_record_column(f, col[c], fmt[c], 0);
+    double Tu = dd->bins.T_g_K;
+    for (int j = 0; j < d->K; j++) {
+      int k = res->bin[j];
+      if (!dg_scene_species_selected(s, k)) continue;
+      const struct dg_dsmc_row *w = &res->row[j];
+      const struct dg_disk *b = &dd->bins;
+      dg_record_row(f, (double[]){k, b->sigma_m[k - 1], b->m_kg[k - 1], b->n_m3[k - 1],
+                                  (double)d->cnt[j], w->T.mean * Tu, w->T.err * Tu, w->T.neff,
+                                  w->T.mean / d->T_g, a2 ? w->a2.mean : NAN,
+                                  a2 ? w->a2.err : NAN, w->T_theory * Tu, w->rel_dev, w->flag,
+                                  w->tau_relax * tu});
+    }
+    return;
+  }
   static const char *const col[] = {"k",      "N_k",        "T_k",         "T_k_err",
                                      "T_k_neff", "T_k_over_T_g", "a2",        "a2_err",
                                      "T_k_theory", "T_k_rel_dev", "err_flag"};
   static const char *const fmt[] = {"%.17g", "%.17g", "%.9g", "%.3g", "%.3g", "%.9g",
                                      "%.6g",  "%.3g",  "%.9g", "%.4g", "%.17g"};
   for (int c = 0; c < 11; c++) dg_record_column(f, col[c], fmt[c], 0);
-  int a2 = s->output.a2;
   for (int j = 0; j < d->K; j++) {
     if (!dg_scene_species_selected(s, j + 1)) continue;
     const struct dg_dsmc_row *w = &res->row[j];
@@ -161,19 +257,25 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
  * flagged error bars. */
 static void fill_note(struct dg_record *f, const struct dg_scene *s,
                       const struct dg_dsmc_result *res, const char *theory_msg) {
+  if (res->disk && res->disk->dropped)
+    dg_record_note(f, "dropped %d of %d bins with fewer than dsmc.min_grains = %g grains: %s "
+                   "(the theory column is the system of the bins kept)", res->disk->dropped,
+                   res->disk->bins.K, s->dsmc.min_grains, res->disk->dropped_list);
   if (s->output.full && !res->theory_ok)
     dg_record_note(f, "theory: %s (column T_k_theory is NaN)", theory_msg);
   if (!res->flagged) return;
   double nmin = INFINITY;
   for (int j = 0; j < res->K; j++)
-    if (res->row[j].flag && dg_scene_species_selected(s, j + 1))
+    if (res->row[j].flag && dg_scene_species_selected(s, res->bin[j]))
       nmin = fmin(nmin, res->row[j].T.neff);
   dg_record_note(f,
                  "warning: the errors of %d of %d printed species are not reliable (column "
-                 "err_flag): the window %.4g is %.3g slowest relaxation times 1/(2 gamma_k) "
+                 "err_flag): the window %.4g%s is %.3g slowest relaxation times 1/(2 gamma_k) "
                  "(need %g), smallest T_k_neff of them %.3g; lengthen dsmc.t_end - "
                  "dsmc.transient",
-                 res->flagged, res->selected, res->window, res->window / res->tau_slow,
+                 res->flagged, res->selected,
+                 res->window * (res->disk ? res->disk->bins.time_s : 1), res->disk ? " s" : "",
+                 res->window / res->tau_slow,
                  DG_DSMC_RELAX_WINDOWS, nmin);
 }
 
@@ -260,14 +362,14 @@ static int run_scene(const struct dg_scene *s, const char *out, struct dg_dsmc_r
   if (!st) {
     char msg[256];
     snprintf(msg, sizeof msg, "%s", dg_error_message());
-    fill_record(rec, s, &res);
-    fill_note(rec, s, &res, msg);
+    fill_record(rec, res.s, &res);
+    fill_note(rec, res.s, &res, msg);
     if (res.interrupted)
       st = dg_error_set(DG_EFAIL, "dsmc: interrupted at t = %g%s%s", res.d->t,
                         o->checkpoint ? "; checkpoint written to " : "",
                         o->checkpoint ? o->checkpoint : "");
     else if (out)
-      st = write_h5(out, s, &res, rec);
+      st = write_h5(out, res.s, &res, rec);
   }
   dg_dsmc_result_free(&res);
   return st;

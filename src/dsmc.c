@@ -26,6 +26,7 @@
  * (p, n) (rng.h); the exchanges and sorting passes use counters of their own. Sub-systems
  * never touch each other's grains within an epoch, so the result is the same for any thread
  * count and any order in which threads take the sub-systems. */
+#include <stddef.h>
 #include <omp.h>
 #include <sys/mman.h>
 
@@ -262,12 +263,29 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   return DG_OK;
 }
 
+int dg_dsmc_stick_counts(struct dg_dsmc *d, const double *W) {
+  int K = d->K, fail = 0;
+  size_t KK = (size_t)K * K;
+  d->stick_g2 = xcalloc(KK, 4, &fail);
+  d->stick = xcalloc(2 * KK, 8, &fail);
+  for (int t = 0; t < d->threads; t++) d->thr[t].stick = xcalloc(2 * KK, 8, &fail);
+  if (fail) return dg_error_set(DG_EFAIL, "dsmc: out of memory for the sticking counts");
+  /* m_eff (g.e)^2/2 < W_ad: (g.e)^2 < 2 W_ad (m_i + m_k)/(m_i m_k) */
+  for (int i = 0; i < K; i++)
+    for (int k = 0; k < K; k++)
+      d->stick_g2[(size_t)i * K + k] =
+          (float)(2 * W[(size_t)i * K + k] * (d->m[i] + d->m[k]) / (d->m[i] * d->m[k]));
+  return DG_OK;
+}
+
 void dg_dsmc_free(struct dg_dsmc *d) {
   if (!d) return;
+  for (int t = 0; d->thr && t < d->threads; t++) free(d->thr[t].stick);
   threads_free(d);
   free(d->off), free(d->cnt), free(d->m), free(d->sigma), free(d->gamma);
   free(d->gtick), free(d->tgm);
   free(d->coll_species), free(d->coll_pairs), free(d->g), free(d->sqrt_akappa);
+  free(d->stick_g2), free(d->stick);
   free(d->sub), free(d->plo), free(d->phi), free(d->pb), free(d->pcap), free(d->pU), free(d->pT);
   free(d->mu), free(d->ptop), free(d->partner), free(d->capP), free(d->S);
   free(d->ch_sp), free(d->ch_lo), free(d->ch_f);
@@ -276,12 +294,14 @@ void dg_dsmc_free(struct dg_dsmc *d) {
 
 double dg_dsmc_bytes(const struct dg_dsmc *d) {
   size_t KL = (size_t)d->K * L;
-  double b = (double)d->N * sizeof *d->g + sizeof *d;
+  double b = (double)d->N * sizeof *d->g + offsetof(struct dg_dsmc, stick_g2);
   /* per species: off, cnt, m, sigma, gamma; gtick, tgm, mu, capP; S; coll_species */
   b += d->K * (8.0 * 5 + 4 * 4 + 8 + 8) + (double)d->K * d->K * sizeof *d->partner;
   b += d->P * (sizeof *d->sub + 8.0 * d->K + KL * (16.0 + sizeof *d->ptop));
   if (d->sqrt_akappa) b += 4.0 * d->K * d->K;
   if (d->coll_pairs) b += 8.0 * d->K * d->K;
+  if (d->stick) /* the two pointers, the run's and the threads' counts */
+    b += sizeof *d - offsetof(struct dg_dsmc, stick_g2) + (20.0 + 16.0 * d->threads) * d->K * d->K;
   b += d->threads * thread_bytes(d);
   b += d->nchunk * (4 + 8 + 24.0);
   return b;
@@ -312,6 +332,10 @@ static void merge_counts(struct dg_dsmc *d) {
     if (th->coll_pairs) {
       for (size_t p = 0; p < (size_t)d->K * d->K; p++) d->coll_pairs[p] += th->coll_pairs[p];
       memset(th->coll_pairs, 0, (size_t)d->K * d->K * sizeof *th->coll_pairs);
+    }
+    if (th->stick) {
+      for (size_t p = 0; p < 2 * (size_t)d->K * d->K; p++) d->stick[p] += th->stick[p];
+      memset(th->stick, 0, 2 * (size_t)d->K * d->K * sizeof *th->stick);
     }
   }
 }

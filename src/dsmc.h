@@ -148,6 +148,12 @@ struct dg_dsmc {
   int *ch_sp;            /* chunk species */
   uint64_t *ch_lo;       /* chunk first grain */
   double *ch_f;          /* per chunk: sum v^2, sum v^4, largest speed */
+
+  /* sticking counts (dg_dsmc_stick_counts; NULL without), last: dg_dsmc_bytes counts them
+   * only when used */
+  float *stick_g2;       /* K x K: 2 W_ad/m_eff, the (g.e)^2 below which a collision sticks */
+  uint64_t *stick;       /* 2 K x K: [i K + k] collisions of carrier i with partner k, then
+                            [K^2 + i K + k] those of them with m_eff (g.e)^2/2 < W_ad */
 };
 
 /* Build the system: species from `mx`, restitution `r` (kept by pointer: it must outlive the
@@ -159,6 +165,13 @@ int dg_dsmc_create(struct dg_dsmc **d, const struct dg_mixture *mx,
                    const struct dg_restitution *r, const struct dg_dsmc_params *p,
                    const struct dg_dsmc_opts *o);
 void dg_dsmc_free(struct dg_dsmc *d);
+
+/* Count, from now on, each species pair's collisions and those whose normal impact energy
+ * m_eff (g.e)^2/2 is below W[i K + k], the adhesion work of the pair in the energy unit
+ * (Eq. Wad), into d->stick (the measured sticking fraction; docs/dsmc.md, Disk scenes).
+ * Call it before the first dg_dsmc_advance (and before reading a checkpoint, which holds
+ * the counts). DG_EFAIL without memory. */
+int dg_dsmc_stick_counts(struct dg_dsmc *d, const double *W);
 
 /* Run until simulated time t_end: every sub-system runs its candidates up to t_end, then
  * d->t = t_end. Work goes in slices of an eighth of an epoch; stops early, at the end of a
@@ -190,12 +203,12 @@ void dg_dsmc_collide(float va[3], float vb[3], double ma, double mb, const float
 
 /* Checkpoint: the whole state (grains, sub-systems, counters, time, bounds), the keys of
  * scene `s` that decide the trajectory and its sample grid ([mixture], [collisions], [gas],
- * [dsmc] but threads and transient) and `nextra` doubles of the caller's (its accumulated
+ * [dsmc] but threads and transient; disk scenes also [disk], [material]) and `nextra` doubles of the caller's (its accumulated
  * samples), with a crc32, written atomically. Reading checks the checksum, that the file was
  * written for the same system (K, N, seed, thermostat, species counts) and scene (naming the
  * keys that differ), and every field (clock, sub-systems, classes, finite speeds below
  * sqrt(3e6 max(T0, T_g)/m_k), time stamps), all before the state is used, and returns the
- * caller's doubles (at most 2 + 2 samples K of them) in a malloc'd array. */
+ * caller's doubles (at most 2 + 2 samples K + 2 K^2 of them) in a malloc'd array. */
 int dg_dsmc_checkpoint_write(const struct dg_dsmc *d, const struct dg_scene *s, const char *path,
                              const double *extra, uint64_t nextra);
 int dg_dsmc_checkpoint_read(struct dg_dsmc *d, const struct dg_scene *s, const char *path,

@@ -135,6 +135,12 @@ static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
     sub->st.collisions++;
     sub->coll_since_step++;
     if (!d->opt.no_collisions) {
+      if (th->stick) { /* disk scenes: would it stick? m_eff (g.e)^2/2 < W_ad (Eq. Wad) */
+        float gn = (va[0] - vb[0]) * e[0] + (va[1] - vb[1]) * e[1] + (va[2] - vb[2]) * e[2];
+        size_t ik = (size_t)i * d->K + k;
+        th->stick[ik]++;
+        th->stick[(size_t)d->K * d->K + ik] += gn * gn < d->stick_g2[ik];
+      }
       double eps = d->epsilon;
       if (!d->eps_const) {
         float ge = fabsf((va[0] - vb[0]) * e[0] + (va[1] - vb[1]) * e[1] + (va[2] - vb[2]) * e[2]);

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <zlib.h>
 
+#include "disk.h"
 #include "dsmc.h"
 
 #define MAGIC "DGDSMC03"
@@ -17,7 +18,8 @@
 
 struct header {
   char magic[8];
-  uint64_t K, N, seed, thermostat, kernel, pair_counts, grain_size, P, levels;
+  uint64_t K, N, seed, thermostat, kernel, pair_counts, grain_size, P, levels; /* pair_counts:
+                                          1 collisions by pair, 2 sticking counts (bits) */
   double t, t_base, tick, t_epoch, dt_epoch;
   uint64_t nsync, exchanges;
   uint64_t nextra;
@@ -34,6 +36,7 @@ struct header {
    {d->mu, 4, (size_t)d->K},                                                                \
    {d->coll_species, 8, (size_t)d->K},                                                      \
    {d->coll_pairs, 8, d->coll_pairs ? (size_t)d->K * d->K : 0},                              \
+   {d->stick, 8, d->stick ? 2 * (size_t)d->K * d->K : 0},                                    \
    {d->g, sizeof *d->g, d->N}}
 struct span {
   void *p;
@@ -58,9 +61,12 @@ static int rd(struct cfile *c, void *p, size_t size, size_t n) {
 
 /* The scene keys that decide the trajectory and its sample grid: [mixture], [collisions],
  * [gas] and [dsmc] but for the thread count and the transient (results do not depend on
- * them), as "section.key = value" lines of the resolved scene. */
+ * them), and in disk units [disk] and [material] (disk.h), as "section.key = value" lines of
+ * the resolved scene. */
 static size_t scene_text(const struct dg_scene *s, char *out, size_t cap) {
-  static const char *const sections[] = {"mixture", "collisions", "gas", "dsmc", NULL};
+  static const char *const sections[] = {"mixture", "collisions", "gas", "dsmc", "disk",
+                                         "material", NULL};
+  int nsec = dg_disk_mode(s) ? 6 : 4;
   static const char *const skip[] = {"dsmc.threads", "dsmc.transient", NULL};
   char section[64] = "";
   size_t n = 0;
@@ -72,7 +78,7 @@ static size_t scene_text(const struct dg_scene *s, char *out, size_t cap) {
       snprintf(section, sizeof section, "%.*s", (int)len - 2, p + 1);
     } else if (len) {
       int keep = 0;
-      for (int i = 0; sections[i]; i++) keep |= !strcmp(section, sections[i]);
+      for (int i = 0; i < nsec; i++) keep |= !strcmp(section, sections[i]);
       char key[160];
       const char *eq = memchr(p, ' ', len);
       snprintf(key, sizeof key, "%s.%.*s", section, eq ? (int)(eq - p) : (int)len, p);
@@ -122,7 +128,7 @@ static void scene_diff(const char *a, const char *b, char *why, size_t nwhy) {
 static void header_fill(struct header *h, const struct dg_dsmc *d) {
   memcpy(h->magic, MAGIC, 8);
   h->K = (uint64_t)d->K, h->N = d->N, h->seed = d->seed, h->thermostat = (uint64_t)d->thermostat;
-  h->kernel = (uint64_t)d->opt.kernel, h->pair_counts = d->coll_pairs != NULL;
+  h->kernel = (uint64_t)d->opt.kernel, h->pair_counts = (d->coll_pairs != NULL) | (d->stick != NULL) << 1;
   h->grain_size = sizeof *d->g, h->P = (uint64_t)d->P, h->levels = DG_DSMC_LEVELS;
 }
 
@@ -255,7 +261,8 @@ int dg_dsmc_checkpoint_read(struct dg_dsmc *d, const struct dg_scene *s, const c
    * with the sample count left to the run (dsmc.samples = 0), at most what the file holds */
   struct stat fs;
   uint64_t fbytes = fstat(fileno(f), &fs) ? 0 : (uint64_t)fs.st_size;
-  uint64_t xmax = s->dsmc.samples > 0 ? 2 + 2 * (uint64_t)s->dsmc.samples * (uint64_t)d->K
+  uint64_t xmax = s->dsmc.samples > 0 ? 2 + 2 * (uint64_t)s->dsmc.samples * (uint64_t)d->K +
+                                            2 * (uint64_t)d->K * (uint64_t)d->K
                                       : fbytes / sizeof(double);
   if (h.scene_len >= sizeof text || h.nextra > xmax) {
     fclose(f);

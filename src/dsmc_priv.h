@@ -51,6 +51,8 @@ struct dg_dsmc_thread {
   uint32_t *now;                /* the candidates' times as time stamps (exact thermostat) */
   uint64_t *dirty;              /* positions written in this draw (DIRTY_BITS, hashed) */
   uint64_t *coll_species, *coll_pairs;
+  uint64_t *stick;              /* dg_dsmc.stick of this thread's collisions (or NULL;
+                                   dg_dsmc_stick_counts allocates and frees it) */
   double *q;                    /* scratch weights for table builds (K L) */
   uint32_t *sm, *lg;            /* scratch for the alias build */
   uint8_t *cls;                 /* scratch for sorting a range: its grains' classes */

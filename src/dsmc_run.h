@@ -8,6 +8,7 @@
 #define DG_DSMC_RUN_H
 #include <signal.h>
 
+#include "disk.h"
 #include "dsmc.h"
 #include "stats.h"
 
@@ -37,11 +38,36 @@ struct dg_dsmc_row {           /* one species (index j = k - 1) */
   int flag;                    /* 1: T_k_err or a2_err is not reliable */
 };
 
+/* Disk scenes (disk.h): the bins, and what the run made of them. Grains are equal-weight:
+ * dsmc.N1 is the number of grains of bin 1, bin k gets N_k = floor(N1 n_k/n_1), and only the
+ * bins with N_k >= dsmc.min_grains are simulated (any pattern; the others are named). */
+struct dg_dsmc_disk {
+  struct dg_disk bins;         /* all the scene's bins in SI, and the unit scales */
+  struct dg_scene rs;          /* the scene in reduced units (dg_disk_scene) */
+  int dropped;                 /* bins left out */
+  char dropped_list[512];      /* their numbers as ranges, "17-48" or "1,30-31" ("" none) */
+  double *W;                   /* K x K (kept bins): W_ad/(k_B T_g) of each pair (Eq. Wad) */
+  uint64_t *stick0;            /* the engine's sticking counts at the first averaged sample */
+  /* over the averaging window, per pair of kept bins (K x K, symmetric; summarise()): */
+  double *coll;                /* collisions of the pair */
+  double *f_dsmc;              /* the fraction of them with m_eff g_n^2/2 < W_ad */
+  double *f_theory;            /* 1 - exp(-W_ad/T_eff) at the measured T_k (sticking.h) */
+  int compared;                /* pairs with >= DG_DSMC_STICK_MIN collisions */
+  double dev_abs, dev_z;       /* largest |f_dsmc - f_theory| of those, and largest
+                                  |f_dsmc - f_theory| / sqrt(f (1 - f)/n) (binomial) */
+  int abs_k, abs_i, z_k, z_i;  /* where (bin numbers) */
+};
+/* Pairs with fewer collisions in the window are not compared (f_stick_dsmc is still written). */
+#define DG_DSMC_STICK_MIN 1000
+
 struct dg_dsmc_result {
   struct dg_dsmc *d;           /* the system at the end (owned) */
-  struct dg_mixture mx;
+  struct dg_mixture mx;        /* the species simulated (disk scenes: the bins kept) */
   struct dg_restitution r;
   int have_mx, have_r;
+  const struct dg_scene *s;    /* the scene the engine read: the caller's, or disk->rs */
+  struct dg_dsmc_disk *disk;   /* disk scenes (else NULL) */
+  int *bin;                    /* species j is bin (or k-mer) bin[j], 1-based */
   int ns, K;                   /* sample times, species */
   double dt_sample;            /* t_end / (ns - 1) */
   double *T, *a2;              /* samples [ns][K] (the first `sampled` filled) */

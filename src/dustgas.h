@@ -363,6 +363,9 @@ int dg_h5_close(struct dg_h5 *h, int commit);
  * and 1-D datasets at `path` ("columns/T_g_K"; groups are created as needed). */
 int dg_h5_create(struct dg_h5 **h, const char *path);
 int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v);
+/* A rows x cols dataset v[r][c] (cols = 0: 1-D, as dg_h5_column_double). */
+int dg_h5_matrix_double(struct dg_h5 *h, const char *path, long rows, long cols,
+                        const double *v);
 int dg_h5_column_string(struct dg_h5 *h, const char *path, long n, char *const *v);
 
 #endif

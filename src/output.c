@@ -227,10 +227,15 @@ static hid_t parent_group(hid_t file, const char *path, const char **name) {
 }
 
 int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v) {
+  return dg_h5_matrix_double(h, path, n, 0, v);
+}
+
+int dg_h5_matrix_double(struct dg_h5 *h, const char *path, long rows, long cols,
+                        const double *v) {
   const char *name;
   hid_t g = parent_group(h->file, path, &name);
-  hsize_t dim[1] = {(hsize_t)n};
-  herr_t e = g < 0 ? -1 : write_dataset(g, name, H5T_NATIVE_DOUBLE, 1, dim, v,
+  hsize_t dim[2] = {(hsize_t)rows, (hsize_t)cols};
+  herr_t e = g < 0 ? -1 : write_dataset(g, name, H5T_NATIVE_DOUBLE, cols ? 2 : 1, dim, v,
                                          column_units(path));
   if (g >= 0) H5Gclose(g);
   return e < 0 ? dg_error_set(DG_EFAIL, "HDF5: cannot write %s", path) : DG_OK;
