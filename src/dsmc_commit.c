@@ -115,9 +115,12 @@ static inline int reclass(struct dg_dsmc *d, size_t pi, int j, const float v[3],
   return L - 1;
 }
 
-/* Commit staged candidate c of sub-system p. Returns 1 when the table must be
- * rebuilt (a bound was raised or a level outgrew its slots). */
-static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
+/* Commit staged candidate c of sub-system p; `stick` (a constant of each form of the loop,
+ * sub_run): count the sticking test (th->stick). Returns 1 when the table must be rebuilt
+ * (a bound was raised or a level outgrew its slots). */
+static inline __attribute__((always_inline)) int commit(struct dg_dsmc *d, int p,
+                                                        struct dg_dsmc_thread *th, int c,
+                                                        int stick) {
   struct dg_dsmc_sub *sub = &d->sub[p];
   int f = th->sf[c];
   if (f & ST_NULL) {
@@ -135,7 +138,7 @@ static int commit(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, int c) {
     sub->st.collisions++;
     sub->coll_since_step++;
     if (!d->opt.no_collisions) {
-      if (th->stick) { /* disk scenes: would it stick? m_eff (g.e)^2/2 < W_ad (Eq. Wad) */
+      if (stick) { /* disk scenes: would it stick? m_eff (g.e)^2/2 < W_ad (Eq. Wad) */
         float gn = (va[0] - vb[0]) * e[0] + (va[1] - vb[1]) * e[1] + (va[2] - vb[2]) * e[2];
         size_t ik = (size_t)i * d->K + k;
         th->stick[ik]++;
@@ -206,8 +209,11 @@ static void thermostat_step(struct dg_dsmc *d, int p, double t, struct dg_dsmc_t
 }
 
 /* Sub-system p runs its candidates up to time t_stop, a draw at a time: stage, then commit
- * in order, staging again a candidate whose grains an earlier one of the draw wrote. */
-void dg_dsmc_sub_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double t_stop) {
+ * in order, staging again a candidate whose grains an earlier one of the draw wrote. Two
+ * forms: with the sticking counts and without (which then costs nothing). */
+static inline __attribute__((always_inline)) void sub_run(struct dg_dsmc *d, int p,
+                                                          struct dg_dsmc_thread *th,
+                                                          double t_stop, int stick) {
   struct dg_dsmc_sub *sub = &d->sub[p];
   int stepping = d->thermostat != DG_THERMO_EXACT && !d->opt.no_gas;
   int exact = d->thermostat == DG_THERMO_EXACT;
@@ -247,7 +253,7 @@ void dg_dsmc_sub_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
       sub->st.candidates++;
       if (!staged || dirty_test(th->dirty, th->pr.cx[c]) || dirty_test(th->dirty, th->pr.cy[c]))
         dg_dsmc_stage_alone(d, p, th, c);
-      int rebuild = commit(d, p, th, c);
+      int rebuild = commit(d, p, th, c, stick);
       if (stepping && sub->coll_since_step >= target) {
         thermostat_step(d, p, cand_time(sub, sub->n), th);
         ahead = 0;
@@ -260,6 +266,11 @@ void dg_dsmc_sub_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double
       }
     }
   }
+}
+
+void dg_dsmc_sub_run(struct dg_dsmc *d, int p, struct dg_dsmc_thread *th, double t_stop) {
+  if (th->stick) sub_run(d, p, th, t_stop, 1);
+  else sub_run(d, p, th, t_stop, 0);
 }
 
 void dg_dsmc_sync(struct dg_dsmc *d) {

@@ -101,3 +101,48 @@ if [ $rc -eq 2 ] && printf '%s' "$out" | grep -q 'not a dustgas DSMC checkpoint'
   pass "dsmc rejects a file that is not a checkpoint"
 else fail "dsmc rejects bad checkpoint" "rc=$rc '$out'"; fi
 "$bin" dsmc --help | grep -q 'checkpoint' && pass "dsmc --help" || fail "dsmc --help" "no usage"
+
+# disk scenes (docs/dsmc.md, Disk scenes): SI table, dropped bins named, sticking datasets,
+# a checkpoint that restores the sticking counts, min_grains above every bin refused
+cat > "$dir/disk.ini" <<'INI'
+[mixture]
+distribution = size_power
+sigma_min_m = 5e-9
+sigma_max_m = 2e-8
+bins = 16
+[collisions]
+model = constant
+epsilon = 0.5
+[disk]
+T_g_K = 100
+n_g_m3 = 1e20
+dust_to_gas = 100
+[dsmc]
+N1 = 2000
+t_end = 0.02
+transient = 0.005
+INI
+"$bin" dsmc "$dir/disk.ini" -o "$dir/disk.h5" --checkpoint "$dir/disk.ck" > "$dir/disk.tsv" 2> "$dir/disk.err"; rc=$?
+hdr=$(grep -v '^#' "$dir/disk.tsv" | head -1)
+if [ $rc -eq 0 ] && [ "$hdr" = "$(printf 'k\tsigma_m\tm_kg\tn_m3\tN_k\tT_K\tT_K_err\tT_k_neff\tT_over_T_g\ta2\ta2_err\tT_K_theory\tT_k_rel_dev\terr_flag\ttau_s')" ] &&
+   grep -q '^# dropped_bins = 15-16$' "$dir/disk.tsv" && grep -q '^# bins_dropped = 2$' "$dir/disk.tsv" &&
+   grep -q '^# t_s = ' "$dir/disk.tsv" && grep -q '^# time_unit_s = ' "$dir/disk.tsv" &&
+   grep -q 'dropped 2 of 16 bins .*: 15-16' "$dir/disk.err"; then
+  pass "dsmc disk scene: SI table, bins 15-16 dropped and named (stdout, stderr)"
+else fail "dsmc disk scene" "rc=$rc header '$hdr' $(grep dropped "$dir/disk.tsv") $(cat "$dir/disk.err")"; fi
+if command -v h5dump > /dev/null; then
+  if h5dump -H "$dir/disk.h5" 2>/dev/null | grep -q 'DATASET "f_stick_dsmc"' &&
+     h5dump -d sticking/collisions -H "$dir/disk.h5" 2>/dev/null | grep -q 'SIMPLE { ( 14, 14 )'; then
+    pass "dsmc disk -o: sticking/f_stick_dsmc, collisions 14 x 14"
+  else fail "dsmc disk h5" "$(h5dump -H "$dir/disk.h5" 2>&1 | grep -A2 sticking | head -5)"; fi
+fi
+# resumed from its final checkpoint, the run prints the same sticking figures
+"$bin" dsmc "$dir/disk.ini" --checkpoint "$dir/disk.ck" > "$dir/disk2.tsv" 2> "$dir/disk2.err"; rc=$?
+a=$(grep '^# stick_' "$dir/disk.tsv"); b=$(grep '^# stick_' "$dir/disk2.tsv")
+if [ $rc -eq 0 ] && [ -n "$a" ] && [ "$a" = "$b" ] && grep -q 'resumed' "$dir/disk2.err"; then
+  pass "dsmc disk checkpoint: the sticking counts restored"
+else fail "dsmc disk checkpoint" "rc=$rc '$a' vs '$b' $(cat "$dir/disk2.err")"; fi
+out=$("$bin" dsmc "$dir/disk.ini" dsmc.min_grains=1e4 -o "$dir/none.h5" 2>&1 >/dev/null); rc=$?
+if [ $rc -eq 2 ] && printf '%s' "$out" | grep -q 'dsmc.min_grains: .*no bin gets' && [ ! -e "$dir/none.h5" ]; then
+  pass "dsmc disk: min_grains above every bin refused (status 2, no output)"
+else fail "dsmc disk min_grains" "rc=$rc '$out'"; fi

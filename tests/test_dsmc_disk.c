@@ -36,6 +36,7 @@
 #include "check.h"
 #include "dsmc_run.h"
 #include "engine.h"
+#include "simd.h"
 
 static char dir[] = "/tmp/dg_test_dsmc_disk_XXXXXX";
 
@@ -261,6 +262,36 @@ static void test_dropped(void) {
         dg_error_message());
 }
 
+/* The sticking counts are taken in the commit pass, after the stage pass: the vectorised
+ * forms (simd.h), the portable ones and the unstaged reference give the same counts. */
+static void test_forms(void) {
+  static struct dg_scene s;
+  if (load(&s, "forms", D16, "dsmc.t_end=0.02", "dsmc.threads=2", NULL)) { fail_setup("forms"); return; }
+  uint64_t h[3] = {0, 0, 0}, coll[3] = {0, 0, 0};
+  for (int u = 0; u < 3; u++) {
+    struct dg_dsmc_opts eo = {.unstaged = u == 2};
+    struct dg_dsmc_run_opts o = {.engine = &eo};
+    struct dg_dsmc_result res;
+    dg_simd_portable(u == 1);
+    int st = dg_dsmc_run(&s, &o, &res);
+    dg_simd_portable(0);
+    if (st) {
+      fail_setup("forms run");
+      return;
+    }
+    size_t KK = (size_t)res.K * res.K;
+    for (size_t e = 0; e < 2 * KK; e++) h[u] = h[u] * 1000003u + res.d->stick[e];
+    coll[u] = res.d->st.collisions;
+    dg_dsmc_result_free(&res);
+  }
+  CHECK(h[0] == h[1] && h[1] == h[2] && coll[0] == coll[2] && coll[0] > 0,
+        "sticking counts: vectorised = portable = unstaged (bit for bit)",
+        "%s; hashes %llx %llx %llx, collisions %llu %llu %llu",
+        dg_simd_avx512() ? "AVX-512 forms here" : "no AVX-512 forms here",
+        (unsigned long long)h[0], (unsigned long long)h[1], (unsigned long long)h[2],
+        (unsigned long long)coll[0], (unsigned long long)coll[1], (unsigned long long)coll[2]);
+}
+
 int main(void) {
   if (!mkdtemp(dir)) {
     printf("FAIL setup: mkdtemp\n");
@@ -269,6 +300,7 @@ int main(void) {
   test_dropped();
   test_d16();
   test_stick_elastic();
+  test_forms();
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd)) printf("note: could not remove %s\n", dir);
