@@ -124,7 +124,7 @@ static const struct key keys[] = {
         "step budget; past it the stepper is reported too slow or unstable"),
 
     NUM("dsmc", "N1", T_DOUBLE, dsmc.N1, 1, 1e11, 0, 0, NULL,
-        "monomers simulated (1e7 or 10000000); N_k = floor(N1 n_k/n1)"),
+        "grains of species 1 simulated (monomers; disk units: of bin 1); N_k = floor(N1 n_k/n1)"),
     NUM("dsmc", "t_end", T_DOUBLE, dsmc.t_end, 0, INF, 1, 0, "10",
         "simulated time [reduced; s in disk units, required there]"),
     NUM("dsmc", "transient", T_DOUBLE, dsmc.transient, 0, INF, 0, 0, NULL,
