@@ -284,7 +284,6 @@ static int disk_setup(const struct dg_scene *s, struct dg_dsmc_result *res,
 
 /* A scene in reduced units: its mixture and restitution model as given. */
 static int reduced_setup(const struct dg_scene *s, struct dg_dsmc_result *res) {
-  res->s = s;
   int st = dg_mixture_create(&res->mx, &s->mixture, &s->gas);
   res->have_mx = !st;
   if (!st) st = dg_restitution_create(&res->r, &s->collisions), res->have_r = !st;
@@ -300,6 +299,7 @@ int dg_dsmc_run(const struct dg_scene *s0, const struct dg_dsmc_run_opts *o,
   memset(res, 0, sizeof *res);
   double w0 = wall_now(), wall_before = 0;
   struct dg_dsmc_params p = s0->dsmc;
+  res->s = s0; /* disk_setup replaces it by the reduced scene */
   int st = dg_disk_mode(s0) ? disk_setup(s0, res, &p) : reduced_setup(s0, res);
   const struct dg_scene *s = res->s;
   struct dg_dsmc_opts eo = {0};

@@ -137,8 +137,9 @@ int main(int argc, char **argv) {
     fseek(f, 0, SEEK_SET);
     if (fread(b, 1, (size_t)len, f) != (size_t)len) perror("fread");
     fclose(f);
-    unsigned char *t = memmem(b, (size_t)len, "dsmc.T0 = 1\n", 12);
-    if (t) t[11] = ' ';
+    /* the last key of the text */
+    unsigned char *t = memmem(b, (size_t)len, "dsmc.min_grains = 100\n", 22);
+    if (t) t[21] = ' ';
     uint32_t crc = (uint32_t)crc32_z(crc32_z(0, NULL, 0), b, (size_t)len - 4);
     memcpy(b + len - 4, &crc, 4);
     f = fopen(ck, "wb");
@@ -146,7 +147,7 @@ int main(int argc, char **argv) {
     fclose(f);
     free(b);
     CHECK(t != NULL, "the scene text is in the checkpoint", "%s", t ? "found" : "not found");
-    read_back("of another scene: dsmc.T0: checkpoint 1 , scene 1",
+    read_back("of another scene: dsmc.min_grains: checkpoint 100 , scene 100",
               "a stored scene text without its last newline");
   }
 

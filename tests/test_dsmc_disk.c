@@ -252,6 +252,12 @@ static void test_dropped(void) {
     if (!ss) dg_record_free(&sr);
     dg_dsmc_result_free(&res);
   }
+  /* a list the bins cannot be built from: refused before anything runs */
+  const double bad[2] = {6e-9, 5e-9}, bn[2] = {1e17, 1e17};
+  struct dg_dsmc_result br;
+  st = list_scene(&s, "bad", 2, bad, bn, "1000") ? -1 : dsmc(&s, &br);
+  CHECK(st == DG_EINPUT && strstr(dg_error_message(), "sizes must increase"),
+        "disk scene with decreasing sizes: DG_EINPUT", "status %d: %s", st, dg_error_message());
   /* min_grains above every bin */
   struct dg_dsmc_result res;
   if (load(&s, "none", D16, "dsmc.min_grains=5000", NULL)) { fail_setup("none"); return; }
