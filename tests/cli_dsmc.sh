@@ -146,3 +146,8 @@ out=$("$bin" dsmc "$dir/disk.ini" dsmc.min_grains=1e4 -o "$dir/none.h5" 2>&1 >/d
 if [ $rc -eq 2 ] && printf '%s' "$out" | grep -q 'dsmc.min_grains: .*no bin gets' && [ ! -e "$dir/none.h5" ]; then
   pass "dsmc disk: min_grains above every bin refused (status 2, no output)"
 else fail "dsmc disk min_grains" "rc=$rc '$out'"; fi
+# the [disk] keys decide the trajectory: a checkpoint of another gas is refused, naming the key
+out=$("$bin" dsmc "$dir/disk.ini" disk.T_g_K=120 --checkpoint "$dir/disk.ck" 2>&1 >/dev/null); rc=$?
+if [ $rc -eq 2 ] && printf '%s' "$out" | grep -q 'of another scene: disk.T_g_K'; then
+  pass "dsmc disk checkpoint of another disk.T_g_K refused"
+else fail "dsmc disk checkpoint disk keys" "rc=$rc '$out'"; fi
