@@ -41,9 +41,12 @@ static int write_sticking(struct dg_h5 *h, const struct dg_dsmc_result *res) {
   for (int j = 0; j < K; j++)
     b[j] = res->bin[j], b[K + j] = dd->bins.sigma_m[res->bin[j] - 1],
     b[2 * K + j] = dd->bins.m_kg[res->bin[j] - 1];
-  int st = dg_h5_matrix_double(h, "sticking/f_stick_dsmc", K, K, dd->f_dsmc);
-  if (!st) st = dg_h5_matrix_double(h, "sticking/collisions", K, K, dd->coll);
-  if (!st) st = dg_h5_matrix_double(h, "sticking/f_stick_theory", K, K, dd->f_theory);
+  int st = dg_h5_matrix_double(h, "sticking/f_stick_dsmc", K, K, dd->f_dsmc,
+                               "1 (fraction of the pair's collisions below W_ad)");
+  if (!st) st = dg_h5_matrix_double(h, "sticking/collisions", K, K, dd->coll, "1 (collisions)");
+  if (!st)
+    st = dg_h5_matrix_double(h, "sticking/f_stick_theory", K, K, dd->f_theory,
+                             "1 (1 - exp(-W_ad/T_eff) at the measured T_k)");
   if (!st) st = dg_h5_column_double(h, "sticking/bin", K, b);
   if (!st) st = dg_h5_column_double(h, "sticking/sigma_m", K, b + K);
   if (!st) st = dg_h5_column_double(h, "sticking/m_kg", K, b + 2 * K);

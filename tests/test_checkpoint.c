@@ -137,7 +137,6 @@ int main(int argc, char **argv) {
     fseek(f, 0, SEEK_SET);
     if (fread(b, 1, (size_t)len, f) != (size_t)len) perror("fread");
     fclose(f);
-    /* the last key of the text */
     unsigned char *t = memmem(b, (size_t)len, "dsmc.min_grains = 100\n", 22);
     if (t) t[21] = ' ';
     uint32_t crc = (uint32_t)crc32_z(crc32_z(0, NULL, 0), b, (size_t)len - 4);
