@@ -62,14 +62,16 @@ int dg_record_h5_table(struct dg_h5 *h, const struct dg_record *r, const char *g
 
 /* A record read back from the lines dg_record_write wrote (a sweep's point file without its
  * trailer), every value as the text written, so that a table gathered from records repeats
- * it exactly: the scalars after the preamble, and the table's header and its first and last
- * rows (NULL without a table or rows). The lines are split in place and the pointers point
- * into them. No lines: the empty
+ * it exactly: the scalars after the preamble, and the table's header, its rows (row[0..nrow),
+ * a slice of the caller's lines) and its first and last rows (NULL without a table or
+ * rows). The lines are split in place and the pointers point into them. No lines: the empty
  * record of a failed run. DG_EINPUT "line N: ..." if the lines are not a record. */
 struct dg_record_text {
   int nscalar;
   char **name, **value;
   char *header, *first, *last;
+  char **row;
+  long nrow;
 };
 int dg_record_parse(char **line, long n, struct dg_record_text *t);
 void dg_record_text_free(struct dg_record_text *t);

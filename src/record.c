@@ -171,7 +171,7 @@ int dg_record_parse(char **line, long n, struct dg_record_text *t) {
     t->name[t->nscalar] = name, t->value[t->nscalar++] = value;
   }
   if (i < n) t->header = line[i++];
-  if (i < n) t->first = line[i], t->last = line[n - 1];
+  if (i < n) t->first = line[i], t->last = line[n - 1], t->row = line + i, t->nrow = n - i;
   for (; i < n; i++)
     if (line[i][0] == '#') {
       dg_record_text_free(t);

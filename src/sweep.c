@@ -145,15 +145,22 @@ void dg_manifest_free(struct dg_manifest *m) {
   m->nkeys = 0;
 }
 
-static int sweep_key(struct dg_manifest *m, const char *name, char *value, int line,
-                     int *seen) {
+struct loader {
+  struct dg_manifest *m;
+  int seen[4], sweep_line;
+  char *zip; /* the value of [sweep] zip (resolved once every key is read), line seen[3] */
+};
+
+static int sweep_key(struct loader *l, const char *name, char *value, int line) {
+  struct dg_manifest *m = l->m;
+  int *seen = l->seen;
   value = trim(value);
-  static const char *const names[] = {"engine", "batch", "row", NULL};
+  static const char *const names[] = {"engine", "batch", "row", "zip", NULL};
   int i;
   for (i = 0; names[i] && strcmp(names[i], name); i++) {}
   if (!names[i])
     return dg_error_set(DG_EINPUT, "%s:%d: sweep.%s: unknown key (known: engine, batch, "
-                        "row)", m->path, line, name);
+                        "row, zip)", m->path, line, name);
   if (seen[i])
     return dg_error_set(DG_EINPUT, "%s:%d: sweep.%s: given twice (first at line %d)", m->path,
                         line, name, seen[i]);
@@ -169,19 +176,50 @@ static int sweep_key(struct dg_manifest *m, const char *name, char *value, int l
       return dg_error_set(DG_EINPUT, "%s:%d: sweep.batch: '%s' is not a whole number >= 1",
                           m->path, line, value);
     m->batch = (int)v;
-  } else {
-    if (strcmp(value, "none") && strcmp(value, "first") && strcmp(value, "last"))
-      return dg_error_set(DG_EINPUT, "%s:%d: sweep.row: '%s' is not one of: none first last",
-                          m->path, line, value);
+  } else if (i == 2) {
+    if (strcmp(value, "none") && strcmp(value, "first") && strcmp(value, "last") &&
+        strcmp(value, "all"))
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.row: '%s' is not one of: none first last "
+                          "all", m->path, line, value);
     snprintf(m->row, sizeof m->row, "%s", value);
+  } else if (!(l->zip = xstrdup(value))) {
+    return dg_error_set(DG_EFAIL, "out of memory");
   }
   return DG_OK;
 }
 
-struct loader {
-  struct dg_manifest *m;
-  int seen[4], sweep_line;
-};
+/* [sweep] zip = a.b, c.d, ...: two or more keys of the manifest, each once, with the same
+ * number of values; they vary together. */
+static int resolve_zip(struct dg_manifest *m, char *text, int line) {
+  int nz = 0, n = 0, first = -1;
+  char *save = NULL;
+  for (char *tok = strtok_r(text, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+    tok = trim(tok);
+    int i;
+    for (i = 0; i < m->nkeys && strcmp(m->keys[i].key, tok); i++) {}
+    if (i == m->nkeys)
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.zip: '%s' is not a key of this manifest",
+                          m->path, line, tok);
+    if (m->keys[i].zip)
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.zip: %s named twice", m->path, line, tok);
+    if (nz && m->keys[i].n != n)
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.zip: %s has %d values, %s has %d: keys "
+                          "that vary together need the same number", m->path, line, tok,
+                          m->keys[i].n, m->keys[first].key, n);
+    if (!nz++) n = m->keys[i].n, first = i;
+    m->keys[i].zip = 1;
+  }
+  if (nz < 2)
+    return dg_error_set(DG_EINPUT, "%s:%d: sweep.zip: name two or more keys, separated by "
+                        "commas", m->path, line);
+  for (m->zip_leader = 0; !m->keys[m->zip_leader].zip; m->zip_leader++) {}
+  return DG_OK;
+}
+
+/* Is key i a factor of the product: not a zipped key behind the first of them? */
+static int product_key(const struct dg_manifest *m, int i) {
+  return !m->keys[i].zip || i == m->zip_leader;
+}
 
 static int on_line(void *user, const char *section, char *name, char *value, int line) {
   struct loader *l = user;
@@ -189,7 +227,7 @@ static int on_line(void *user, const char *section, char *name, char *value, int
   if (!strcmp(section, "sweep")) {
     if (!l->sweep_line) l->sweep_line = line;
     if (!name) return DG_OK;
-    return sweep_key(m, name, value, line, l->seen);
+    return sweep_key(l, name, value, line);
   }
   if (!name) return DG_OK;
   char key[DG_SWEEP_KEY_MAX];
@@ -218,6 +256,7 @@ static int on_line(void *user, const char *section, char *name, char *value, int
 int dg_manifest_load(struct dg_manifest *m, const char *path) {
   memset(m, 0, sizeof *m);
   m->batch = 64;
+  m->zip_leader = -1;
   strcpy(m->row, "none");
   if (strlen(path) >= sizeof m->path)
     return dg_error_set(DG_EINPUT, "%.64s...: manifest path too long", path);
@@ -242,12 +281,15 @@ int dg_manifest_load(struct dg_manifest *m, const char *path) {
                       path, l.sweep_line ? l.sweep_line : 1, dg_engine_names(" "));
   if (!st && m->nkeys == 0)
     st = dg_error_set(DG_EINPUT, "%s: no scene keys: nothing to sweep", path);
+  if (!st && l.zip) st = resolve_zip(m, l.zip, l.seen[3]);
+  free(l.zip);
   if (st) {
     dg_manifest_free(m);
     return st;
   }
   m->npoints = 1;
   for (int i = 0; i < m->nkeys; i++) {
+    if (!product_key(m, i)) continue;
     if (m->npoints > DG_SWEEP_POINTS_MAX / m->keys[i].n) {
       st = dg_error_set(DG_EINPUT, "%s:%d: %s: %ld values make more than %ld points in all "
                         "(the limit)", path, m->keys[i].line, m->keys[i].key,
@@ -262,6 +304,11 @@ int dg_manifest_load(struct dg_manifest *m, const char *path) {
   snprintf(b, sizeof b, "%d", m->batch);
   h = fnv(h, b);
   h = fnv(h, m->row);
+  if (m->zip_leader >= 0) { /* only then: the hashes of manifests without zip stay */
+    h = fnv(h, "zip");
+    for (int i = 0; i < m->nkeys; i++)
+      if (m->keys[i].zip) h = fnv(h, m->keys[i].key);
+  }
   for (int i = 0; i < m->nkeys; i++) {
     h = fnv(h, m->keys[i].key);
     for (int j = 0; j < m->keys[i].n; j++) h = fnv(h, m->keys[i].value[j]);
@@ -273,9 +320,12 @@ int dg_manifest_load(struct dg_manifest *m, const char *path) {
 /* ---- points ----------------------------------------------------------------------------- */
 void dg_manifest_choice(const struct dg_manifest *m, long index, int *choice) {
   for (int i = m->nkeys - 1; i >= 0; i--) {
+    if (!product_key(m, i)) continue;
     choice[i] = (int)(index % m->keys[i].n);
     index /= m->keys[i].n;
   }
+  for (int i = 0; i < m->nkeys; i++)
+    if (!product_key(m, i)) choice[i] = choice[m->zip_leader];
 }
 
 void dg_manifest_run_id(const struct dg_manifest *m, long index, char id[17]) {
@@ -622,12 +672,53 @@ done:
 }
 
 /* ---- collection ------------------------------------------------------------------------- */
-struct point_scalars { int n; char **name, **value; int status; };
+struct point_scalars {
+  int n;
+  char **name, **value;
+  int status;
+  /* row = all: the table, split into fields: col[0..ncol), cell[r * ncol + c] for nrow rows,
+   * pointing into the copies text[0..nrow] (header first) */
+  int ncol;
+  long nrow;
+  char **col, **cell, **text;
+};
 
 static void ps_free(struct point_scalars *p) {
   for (int i = 0; i < p->n; i++) free(p->name[i]), free(p->value[i]);
   free(p->name), free(p->value);
+  if (p->text)
+    for (long r = 0; r <= p->nrow; r++) free(p->text[r]);
+  free(p->text), free(p->col), free(p->cell);
   memset(p, 0, sizeof *p);
+}
+
+/* Split s in place at tabs into at most max fields; the number of fields. */
+static int split_tabs(char *s, char **field, int max) {
+  int n = 0;
+  for (char *t = s;; t++) {
+    if (n < max) field[n] = t;
+    n++;
+    if (!(t = strchr(t, '\t'))) break;
+    *t = 0;
+  }
+  return n;
+}
+
+/* row = all: copy the header and rows of a point's table into p, split into fields. */
+static int ps_add_table(struct point_scalars *p, const struct dg_record_text *t) {
+  int nf = 1;
+  for (const char *c = t->header; *c; c++) nf += *c == '\t';
+  p->text = calloc((size_t)t->nrow + 1, sizeof *p->text);
+  p->col = malloc((size_t)nf * sizeof *p->col);
+  p->cell = malloc((size_t)(t->nrow * nf + 1) * sizeof *p->cell);
+  if (!p->text || !p->col || !p->cell) return -1;
+  p->ncol = nf;
+  for (long r = 0; r <= t->nrow; r++) {
+    if (!(p->text[r] = xstrdup(r ? t->row[r - 1] : t->header))) return -1;
+    p->nrow = r; /* ps_free frees text[0..nrow] */
+    if (split_tabs(p->text[r], r ? p->cell + (r - 1) * nf : p->col, nf) != nf) return -1;
+  }
+  return 0;
 }
 
 static int ps_add(struct point_scalars *p, const char *name, const char *value) {
@@ -690,6 +781,7 @@ static int ps_read(struct point_scalars *p, const char *path, const char *row) {
     for (int i = 0; i < t.nscalar && !st; i++) st = ps_add(p, t.name[i], t.value[i]);
     if (!st && t.first && !strcmp(row, "first")) ps_add_row(p, "first_", t.header, t.first);
     if (!st && t.last && !strcmp(row, "last")) ps_add_row(p, "last_", t.header, t.last);
+    if (!st && t.header && !strcmp(row, "all")) st = ps_add_table(p, &t);
     dg_record_text_free(&t);
   } else {
     st = -1;
@@ -713,23 +805,23 @@ static int all_numeric(long n, char *const *v, double *out) {
 /* HDF5 table: /columns/<name> one dataset per column (double where every value is a number,
  * else fixed-length text), attributes program, version, name, engine, manifest_hash. Written
  * to path.tmp.PID and renamed. */
-static int write_h5(const char *path, const struct dg_jobs *j, int ncol, char **names,
-                    char **cells /* [p * ncol + c] */) {
+static int write_h5(const char *path, const struct dg_jobs *j, long nrow, int ncol,
+                    char **names, char **cells /* [r * ncol + c] */) {
   struct dg_h5 *h;
   int st = dg_h5_create(&h, path);
   if (st) return st;
   if (!st) st = dg_h5_attr_string(h, "name", j->name);
   if (!st) st = dg_h5_attr_string(h, "engine", j->engine);
   if (!st) st = dg_h5_attr_string(h, "manifest_hash", j->hash);
-  double *d = malloc((size_t)(j->n ? j->n : 1) * sizeof *d);
-  char **col = malloc((size_t)(j->n ? j->n : 1) * sizeof *col);
+  double *d = malloc((size_t)(nrow ? nrow : 1) * sizeof *d);
+  char **col = malloc((size_t)(nrow ? nrow : 1) * sizeof *col);
   if (!st && (!d || !col)) st = dg_error_set(DG_EFAIL, "out of memory");
   for (int c = 0; c < ncol && !st; c++) {
     char name[512];
     snprintf(name, sizeof name, "columns/%s", names[c]);
-    for (long p = 0; p < j->n; p++) col[p] = cells[p * ncol + c];
-    st = all_numeric(j->n, col, d) ? dg_h5_column_double(h, name, j->n, d)
-                                   : dg_h5_column_string(h, name, j->n, col);
+    for (long r = 0; r < nrow; r++) col[r] = cells[r * ncol + c];
+    st = all_numeric(nrow, col, d) ? dg_h5_column_double(h, name, nrow, d)
+                                   : dg_h5_column_string(h, name, nrow, col);
   }
   free(d);
   free(col);
@@ -761,28 +853,43 @@ int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
   }
   if (ref < 0) ref = 0;
   /* columns: run_id, the swept keys, the engine's scalars (from a point that succeeded),
-   * point_status */
-  int ncol = 1 + j.naxis + (j.n ? ps[ref].n : 0) + 1;
+   * with row = all the columns of its table, point_status */
+  int all = !strcmp(j.row, "all");
+  int nsc = j.n ? ps[ref].n : 0, ntc = all && j.n ? ps[ref].ncol : 0;
+  int nfix = 1 + j.naxis + nsc, ncol = nfix + ntc + 1;
+  long nrow = 0; /* rows of the collected table: a point's rows (row = all), or one */
+  for (long p = 0; p < j.n; p++) nrow += ntc && !ps[p].status && ps[p].nrow ? ps[p].nrow : 1;
   char **names = malloc((size_t)ncol * sizeof *names);
-  char **cells = malloc((size_t)(ncol * j.n + 1) * sizeof *cells);
+  char **cells = malloc((size_t)(ncol * nrow + 1) * sizeof *cells);
   char (*status)[12] = malloc((size_t)(j.n + 1) * sizeof *status);
-  if (!names || !cells || !status) {
-    free(names), free(cells), free(status);
+  int *map = malloc((size_t)(ntc + 1) * sizeof *map);
+  if (!names || !cells || !status || !map) {
+    free(names), free(cells), free(status), free(map);
     st = dg_error_set(DG_EFAIL, "out of memory");
     goto done;
   }
   int c = 0;
   names[c++] = "run_id";
   for (int a = 0; a < j.naxis; a++) names[c++] = j.axis[a];
-  for (int s = 0; j.n && s < ps[ref].n; s++) names[c++] = ps[ref].name[s];
+  for (int s = 0; s < nsc; s++) names[c++] = ps[ref].name[s];
+  for (int t = 0; t < ntc; t++) {
+    for (int s = 0; s < nsc; s++)
+      if (!strcmp(ps[ref].col[t], ps[ref].name[s])) {
+        st = dg_error_set(DG_EFAIL, "%s: '%s' is both a scalar and a column of the table: "
+                          "row = all cannot put both in one table", dir, ps[ref].name[s]);
+        free(names), free(cells), free(status), free(map);
+        goto done;
+      }
+    names[c++] = ps[ref].col[t];
+  }
   names[c++] = "point_status";
   static char nan_text[] = "nan";
-  for (long p = 0; p < j.n; p++) {
-    char **row = cells + p * ncol;
+  char **row = cells;
+  for (long p = 0; p < j.n; p++, row += ncol) {
     c = 0;
     row[c++] = j.run_id[p];
     for (int a = 0; a < j.naxis; a++) row[c++] = j.values[p * j.naxis + a];
-    for (int s = 0; s < ps[ref].n; s++) {
+    for (int s = 0; s < nsc; s++) {
       /* the same engine writes the same names in the same order: try that place first */
       const char *name = ps[ref].name[s];
       char *v = nan_text;
@@ -793,7 +900,21 @@ int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
       row[c++] = ps[p].status ? nan_text : v;
     }
     snprintf(status[p], sizeof status[p], "%d", ps[p].status);
-    row[c++] = status[p];
+    row[ncol - 1] = status[p];
+    if (!ntc) continue;
+    /* the table's columns by name (the same order but for another engine version) */
+    for (int t = 0; t < ntc; t++) {
+      map[t] = -1;
+      for (int q = 0; q < ps[p].ncol && map[t] < 0; q++)
+        if (!strcmp(ps[p].col[(t + q) % ps[p].ncol], ps[ref].col[t])) map[t] = (t + q) % ps[p].ncol;
+    }
+    long nr = !ps[p].status && ps[p].nrow ? ps[p].nrow : 1;
+    for (long r = 0; r < nr; r++) {
+      if (r) memcpy(row + ncol, row, (size_t)ncol * sizeof *row), row += ncol;
+      for (int t = 0; t < ntc; t++)
+        row[nfix + t] = ps[p].status || !ps[p].nrow || map[t] < 0
+                            ? nan_text : ps[p].cell[r * ps[p].ncol + map[t]];
+    }
   }
 
   struct dg_atomic a;
@@ -805,15 +926,16 @@ int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
   dg_tsv_scalar_str(a.f, "engine", j.engine);
   dg_tsv_scalar_str(a.f, "manifest_hash", j.hash);
   fprintf(a.f, "# points = %ld\n# failed_points = %ld\n", j.n, failed);
+  if (all) fprintf(a.f, "# rows = %ld\n", nrow);
   for (c = 0; c < ncol; c++) fprintf(a.f, "%s%s", c ? "\t" : "", names[c]);
   fputc('\n', a.f);
-  for (long p = 0; p < j.n; p++)
+  for (long r = 0; r < nrow; r++)
     for (c = 0; c < ncol; c++)
-      fprintf(a.f, "%s%s", cells[p * ncol + c], c == ncol - 1 ? "\n" : "\t");
+      fprintf(a.f, "%s%s", cells[r * ncol + c], c == ncol - 1 ? "\n" : "\t");
   if ((st = dg_atomic_commit(&a))) goto free_table;
-  if (h5) st = write_h5(h5, &j, ncol, names, cells);
+  if (h5) st = write_h5(h5, &j, nrow, ncol, names, cells);
 free_table:
-  free(names), free(cells), free(status);
+  free(names), free(cells), free(status), free(map);
 done:
   for (long p = 0; p < j.n; p++) ps_free(&ps[p]);
   free(ps);

@@ -7,7 +7,9 @@
  *   a linear range          T_g_K = 50:400:8               (FROM:TO:COUNT, ends included)
  *   a logarithmic range     n_g_m3 = 1e10..1e16:7          (FROM..TO:COUNT, ends included)
  *   a quoted value          species = "1-10,100"           (one value, taken literally)
- * The points are the Cartesian product, the last key varying fastest. Each point has a
+ * The points are the Cartesian product, the last key varying fastest; the keys named in
+ * [sweep] zip (same number of values each) vary together, as one key at the place of the
+ * first of them. Each point has a
  * stable run id: 16 hex digits of a 64-bit FNV-1a hash of the engine and every key=value of
  * the point, sorted, so the id does not depend on the order of lines or on the other points.
  *
@@ -32,6 +34,7 @@ struct dg_sweep_key {
   int line;                   /* line in the manifest */
   int n;                      /* number of values, >= 1 */
   char **value;               /* the values as text (ranges expanded with %.12g) */
+  int zip;                    /* 1: named in [sweep] zip, takes the value index of the others */
 };
 
 struct dg_manifest {
@@ -39,8 +42,10 @@ struct dg_manifest {
   char name[128];             /* the file name without .ini */
   char engine[16];            /* a name in the engine table (engine.h) */
   int batch;                  /* points per job ([sweep] batch, default 64) */
-  char row[8];                /* none | first | last: a table row to add to the summary */
+  char row[8];                /* none | first | last: a table row to add to the summary;
+                                 all: every row, one collected row each */
   int nkeys;
+  int zip_leader;             /* the first key of [sweep] zip (its place in the product), or -1 */
   struct dg_sweep_key *keys;  /* every scene key, in manifest order */
   long npoints;               /* product of the value counts */
   unsigned long long hash;    /* of the engine, batch and every key's values */
@@ -68,7 +73,7 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir);
 struct dg_jobs {
   char name[128], engine[16];
   char hash[17];
-  char row[8];                /* none | first | last */
+  char row[8];                /* none | first | last | all */
   long n;                     /* points */
   int nbatch;
   int naxis;
@@ -95,9 +100,11 @@ void dg_sweep_point_path(char *buf, size_t n, const char *dir, const char *run_i
 
 /* Gather every point of dir into one table: run_id, the swept keys, the engine's "# name =
  * value" scalars (and, with [sweep] row = first or last, the columns of that row of the
- * engine's table as first_<col> / last_<col>), point_status. TSV at `tsv` and, if h5 is not
- * NULL, HDF5
- * (/columns/<name> datasets), both written atomically. DG_EFAIL if a point is missing. */
+ * engine's table as first_<col> / last_<col>), point_status. With row = all, one row per row
+ * of each point's table (a point without one: one row of nan), the table's columns under
+ * their own names between the scalars and point_status. TSV at `tsv` and, if h5 is not
+ * NULL, HDF5 (/columns/<name> datasets), both written atomically. DG_EFAIL if a point is
+ * missing. */
 int dg_sweep_collect(const char *dir, const char *tsv, const char *h5);
 
 #endif
