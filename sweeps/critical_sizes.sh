@@ -4,10 +4,13 @@
 # regime and material corner, from the estimator tables of the bounce sweeps. sigma_c does not
 # depend on the point's own grain diameter, so each (regime, material) corner is one row.
 # The '#' lines on top summarise the range over the material corners per sweep and T_g.
+# Beside sigma_c of the mmsn and cloud rows: the polydisperse critical size of the MRN steady
+# runs at the same point (disk-mmsn at dust/gas mass 0.01, disk-cloud), sigma_stick_self_m:
+# the smallest size bin whose collisions with its own bin do not bounce.
 set -eu
 dir=${1:-tables}
 files=""
-for n in paper-bounce bounce-map mmsn cloud; do
+for n in disk-mmsn disk-cloud paper-bounce bounce-map mmsn cloud; do
   [ -f "$dir/$n.tsv" ] && files="$files $dir/$n.tsv"
 done
 version=$(sed -n 's/^# version = //p' $files /dev/null 2>/dev/null | head -n 1)
@@ -17,6 +20,18 @@ function name(f) { sub(/.*\//, "", f); sub(/\.tsv$/, "", f); return f }
 FNR == 1 { h = 0; sw = name(FILENAME) }
 /^#/ { next }
 !h { delete c; for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+# the MRN runs (row = all: one row per bin; the scalars repeat): the first bin of each point
+# gives the sigma_stick_self_m of the point and the smallest diameter; 0 found (the bin below
+# bounces), 1 the smallest bin sticks (an upper bound), -1 no bin sticks
+sw ~ /^disk-/ {
+  if ($c["point_status"] != 0 || $c["k"] != 1) next
+  if (sw == "disk-mmsn" && $c["disk.dust_to_gas"] + 0 != 0.01) next
+  pk = sw == "disk-mmsn" ? "mmsn|" $c["r_AU"] : "cloud|" $c["n_g_m3"]
+  v = $c["sigma_stick_self_m"]
+  poly[pk] = v
+  pst[pk] = (v == "nan" || v == "-nan") ? -1 : (v == $c["sigma_m"]) ? 1 : 0
+  next
+}
 {
   if ($c["point_status"] != 0) next
   key = sw
@@ -27,7 +42,10 @@ FNR == 1 { h = 0; sw = name(FILENAME) }
   seen[key] = 1
   s = $c["sigma_c_m"]; st = $c["sigma_c_status"]
   um = (s == "nan" || s == "-nan") ? "nan" : sprintf("%.4g", s * 1e6)
-  rows[++n] = row "\t" s "\t" um "\t" st
+  pk = sw "|" (sw == "mmsn" ? $c["r_AU"] : $c["n_g_m3"])
+  v = (pk in poly) ? poly[pk] : "nan"
+  pum = (v == "nan" || v == "-nan") ? "nan" : sprintf("%.4g", v * 1e6)
+  rows[++n] = row "\t" s "\t" um "\t" st "\t" v "\t" pum "\t" ((pk in pst) ? pst[pk] : "nan")
   g = sw "\tT_g_K = " $c["T_g_K"]
   if (sw == "mmsn") g = sw "\tall radii"
   if (sw == "bounce-map") g = sw "\tall T_g"
@@ -48,11 +66,13 @@ END {
   print "# critical diameter sigma_c: T_1(sigma_c) = W_ad(sigma_c) (Eqs. Wad, cond); smaller grains bounce"
   print "# sigma_c_status: 0 found, -1 every size in the searched range bounces, 1 every size sticks, 2 several crossings"
   print "# paper (Sec. IV): bouncing only for sigma ~ 0.01-1 um and smaller at 300 K, ~ 0.1-5 um and smaller at 1500 K"
+  print "# sigma_stick_self_m: polydisperse critical size, the smallest MRN bin (48 log bins, 1e-8 to 2e-5 m) whose self-collisions stick (T_k <= W_ad), steady runs of disk-mmsn (dust/gas mass 0.01) and disk-cloud at the same point; nan where there is none"
+  print "# sigma_stick_self_status: 0 found (the bin below bounces), 1 the smallest bin sticks (an upper bound), -1 no bin sticks"
   for (i = 1; i <= ng; i++) {
     g = order[i]; split(g, p, "\t")
     r = (g in lo) ? sprintf("%.3g to %.3g um", lo[g] * 1e6, hi[g] * 1e6) : "none found"
     printf "# range %s %s: sigma_c %s over %d corners (%d all-bounce, %d all-stick)\n", p[1], p[2], r, cnt[g], allb[g] + 0, alls[g] + 0
   }
-  print "sweep\tr_AU\tT_g_K\tn_g_m3\tm_g_g_mol\trho_kg_m3\tY_Pa\tnu\tchi_J_m2\tdust_to_gas\tepsilon\tsigma_c_m\tsigma_c_um\tsigma_c_status"
+  print "sweep\tr_AU\tT_g_K\tn_g_m3\tm_g_g_mol\trho_kg_m3\tY_Pa\tnu\tchi_J_m2\tdust_to_gas\tepsilon\tsigma_c_m\tsigma_c_um\tsigma_c_status\tsigma_stick_self_m\tsigma_stick_self_um\tsigma_stick_self_status"
   for (i = 1; i <= n; i++) print rows[i]
 }' $files /dev/null
