@@ -161,6 +161,109 @@ for e in estimate steady evolve dsmc; do
     fail "$e: point files = command output" "$same of 2 the same"
 done
 
+# --- the disk manifests of sweeps/ parse, each with the product of its value counts
+for mp in disk-mmsn:144 disk-evolve:8 disk-cloud:5 disk-pairs:1 disk-dsmc:3; do
+  m=${mp%:*}; want=${mp#*:}
+  got=$("$bin" sweep check "$top/sweeps/$m.ini" 2>"$dir/check.err" | sed -n 's/^# points = //p'); rc=$?
+  [ "$rc" -eq 0 ] && [ "$got" = "$want" ] && pass "sweeps/$m.ini parses: $want points" ||
+    fail "sweeps/$m.ini parses" "points=$got (want $want) $(cat "$dir/check.err")"
+done
+
+# --- row = all: a tiny disk-mmsn (4 bins, 2 radii x 2 dust-to-gas ratios) through run.sh; every
+# row of each point's table is a row of the collected table, beside the point's scalars, as
+# 'dustgas steady' prints them
+sed 's/^bins = 48/bins = 4/; s/^r_AU = .*/r_AU = 1, 10/; s/^dust_to_gas = .*/dust_to_gas = 0.01, 100/' \
+  "$top/sweeps/disk-mmsn.ini" > "$dir/tiny-mmsn.ini"
+run "$dir/tiny-mmsn.ini"; rc=$?
+t=$dir/tables/tiny-mmsn.tsv
+if [ "$rc" -eq 0 ] && [ "$(rows "$t")" -eq 16 ] && grep -q '^# rows = 16$' "$t" && grep -q '^# points = 4$' "$t"; then
+  pass "row = all: 4 points x 4 bins = 16 rows"
+else fail "row = all: 16 rows" "rc=$rc rows=$(rows "$t" 2>/dev/null) $(cat "$dir/run.err")"; fi
+# pick(FILE, ID, NAMES...): the rows of run ID, the named columns only
+pick() {
+  f=$1; id=$2; shift 2
+  awk -F'\t' -v id="$id" -v names="$*" '/^#/ { next }
+    !h { n = split(names, want, " "); for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+    $1 == id { line = ""; for (i = 1; i <= n; i++) line = line (i > 1 ? "\t" : "") (want[i] in c ? $c[want[i]] : "MISSING"); print line }' "$f"
+}
+same=0; npt=0
+for id in $(grep -v '^#\|^run_id' "$dir/work/tiny-mmsn/jobs.tsv" | cut -f1); do
+  npt=$((npt + 1))
+  set -- $(grep "^$id" "$dir/work/tiny-mmsn/jobs.tsv" | cut -f4,5)
+  OPENBLAS_NUM_THREADS=1 "$bin" steady "$dir/work/tiny-mmsn/base.ini" disk.r_AU="$1" disk.dust_to_gas="$2" > "$dir/cmd.tsv" 2>/dev/null
+  cols=$(grep -v '^#' "$dir/cmd.tsv" | head -n 1 | tr '\t' ' ')
+  scal=$(sed -n 's/^# \([A-Za-z0-9_]*\) = .*/\1/p' "$dir/cmd.tsv" | grep -v '^program$\|^version$\|^command$\|^scene$\|wall' | tr '\n' ' ')
+  # each scalar, as printed, on every row of the point; the table rows as printed
+  want=$(grep -v '^#' "$dir/cmd.tsv" | tail -n +2 | while read -r row; do
+    for v in $scal; do printf '%s\t' "$(sed -n "s/^# $v = //p" "$dir/cmd.tsv")"; done; printf '%s\n' "$row"; done)
+  got=$(pick "$t" "$id" $scal $cols)
+  [ -n "$want" ] && [ "$got" = "$want" ] && same=$((same + 1))
+done
+[ "$npt" = 4 ] && [ "$same" = 4 ] && pass "row = all: each point's rows and scalars are what 'dustgas steady' prints" ||
+  fail "row = all: rows = command output" "$same of $npt the same"
+n=$(h5dump -H -d /columns/T_over_T_g "$dir/tables/tiny-mmsn.h5" 2>/dev/null | grep -c 'DATASPACE  SIMPLE { ( 16 )')
+[ "$n" -eq 1 ] && pass "row = all: /columns/T_over_T_g of the .h5 has 16 rows" || fail "row = all: HDF5 rows" "$n"
+# a point that fails (a size list that does not exist) gives one row, nan in the table's
+# columns
+printf '1e-8 1\n3e-8 0.1\n1e-7 0.01\n' > "$dir/m/bins.txt"
+cat > "$dir/m/fails-all.ini" <<'INI'
+[sweep]
+engine = steady
+row = all
+[mixture]
+distribution = size_list
+list = bins.txt, no-such-file.txt
+[disk]
+model = mmsn
+dust_to_gas = 0.01
+dust_to_gas_by = mass
+[collisions]
+epsilon = 0.5
+INI
+run "$dir/m/fails-all.ini"; rc=$?
+t=$dir/tables/fails-all.tsv
+ok=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  { n[$c["point_status"]]++; if ($c["point_status"] != 0 && $c["T_over_T_g"] == "nan" && $c["k"] == "nan") bad++ }
+  END { print n[0] + 0, n[2] + 0, bad + 0 }' "$t" 2>/dev/null)
+set -- $ok
+[ "$rc" -eq 0 ] && [ "${1:-0}" -ge 1 ] && [ "${2:-0}" = 1 ] && [ "${3:-0}" = 1 ] &&
+  pass "row = all: a failed point is one row of nan ($1 rows of the other point)" ||
+  fail "row = all: a failed point" "rc=$rc counts='$ok' $(cat "$dir/run.err")"
+# a table column named as a scalar (estimate: W_ad_J) cannot share the collected table
+printf '[sweep]\nengine = estimate\nrow = all\n[disk]\nT_g_K = 100, 300\nn_g_m3 = 1e14\nsigma_m = 1e-7\n[collisions]\nepsilon = 0.5\n' > "$dir/clash.ini"
+run "$dir/clash.ini"; rc=$?
+[ "$rc" -eq 1 ] && grep -q "'W_ad_J' is both a scalar and a column" "$dir/run.err" && [ ! -e "$dir/tables/clash.tsv" ] &&
+  pass "row = all: a column named as a scalar is refused, no table written" ||
+  fail "row = all: name clash" "rc=$rc $(cat "$dir/run.err")"
+
+# --- zip: the named keys vary together (3 tuples x 2 sizes = 6 points, not 18)
+cat > "$dir/zip.ini" <<'INI'
+[sweep]
+engine = estimate
+zip = disk.n_g_m3, disk.T_g_K
+[disk]
+T_g_K = 10, 100, 1000
+n_g_m3 = 1e10, 1e12, 1e14
+sigma_m = 1e-8, 1e-7
+[collisions]
+epsilon = 0.5
+INI
+run "$dir/zip.ini"; rc=$?
+pairs=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  { print $c["disk.T_g_K"] "/" $c["disk.n_g_m3"] "/" $c["disk.sigma_m"] }' "$dir/tables/zip.tsv" 2>/dev/null | tr '\n' ' ')
+[ "$rc" -eq 0 ] && [ "$pairs" = "10/1e10/1e-8 10/1e10/1e-7 100/1e12/1e-8 100/1e12/1e-7 1000/1e14/1e-8 1000/1e14/1e-7 " ] &&
+  pass "zip: keys vary together, at the place of the first" || fail "zip" "rc=$rc points: $pairs"
+zipbad() { # zipbad WHAT LINE: the zip line replaced, check refuses with file:line: sweep.zip
+  sed "s/^zip = .*/$2/" "$dir/zip.ini" > "$dir/zipbad.ini"
+  "$bin" sweep check "$dir/zipbad.ini" > "$dir/zipbad.out" 2> "$dir/zipbad.err"; rc=$?
+  [ "$rc" -eq 2 ] && [ ! -s "$dir/zipbad.out" ] && grep -q "zipbad.ini:3: sweep.zip: .*$3" "$dir/zipbad.err" &&
+    pass "zip refused: $1" || fail "zip refused: $1" "rc=$rc $(cat "$dir/zipbad.err")"
+}
+zipbad "different value counts" "zip = disk.T_g_K, disk.sigma_m" "need the same number"
+zipbad "a key not in the manifest" "zip = disk.T_g_K, disk.r_AU" "'disk.r_AU' is not a key"
+zipbad "one key" "zip = disk.T_g_K" "two or more keys"
+zipbad "a key twice" "zip = disk.T_g_K, disk.T_g_K" "named twice"
+
 "$bin" sweep run "$dir/nowhere" 0 2>/dev/null; rc=$?
 [ "$rc" -eq 2 ] && pass "sweep run without a job table: exit 2" || fail "sweep run without a job table" "rc=$rc"
 exit 0
