@@ -6,15 +6,26 @@
 if (!exists("data")) data = "tables/disk-cloud.tsv"
 if (!exists("out")) out = "plots/disk-cloud"
 if (!exists("mono")) mono = data[1:strlen(data) - strlen("disk-cloud.tsv")]."cloud.tsv"
-have_mono = system("[ -r '".mono."' ] && echo 1 || echo 0") + 0
 set datafile separator "\t"
 set datafile columnheaders
 set datafile missing NaN
+have_mono = system("[ -r '".mono."' ] && echo 1 || echo 0") + 0
+near(a, b) = abs(log10(a) - log10(b)) < 1e-6
+# the estimator's f_stick at n_g = 1e10 m^-3 against the diameter in um; without
+# tables/cloud.tsv (sweeps/cloud.ini) that curve is left out
+set print $mono # a header line first: the datablock is read with columnheaders
+print "sigma_um\tf_stick"
+if (!have_mono) { print "NaN\tNaN" }
+unset print
+if (have_mono) {
+  set table $mono append separator tab
+  plot mono using (column("sigma_m")*1e6):(near(column("n_g_m3"), 1e10) ? column("f_stick") : NaN) with table
+  unset table
+}
 set grid
 set logscale x
 set format x "10^{%L}"
 set xlabel "grain diameter {/Symbol s} [{/Symbol m}m]"
-near(a, b) = abs(log10(a) - log10(b)) < 1e-6
 at(n, col) = near(column("disk.n_g_m3"), n) ? column(col) : NaN
 colour(j) = hsv2rgb(0.75 * j / 4.0, 0.85, 0.8)
 do for [fmt in "png pdf"] {
@@ -36,13 +47,8 @@ do for [fmt in "png pdf"] {
   set ylabel "f_{stick}"
   set yrange [0:1.05]
   set key bottom right box font ",9" notitle
-  # the one-size curve needs tables/cloud.tsv (sweeps/cloud.ini); without it, the MRN one
-  if (have_mono) {
-    plot data using (column("sigma_m")*1e6):(at(1e10, "f_stick_self")) smooth unique with linespoints lw 2 pt 7 lc rgb "#d62728" title "MRN bins: f_{stick}(k, k) at the steady T_k (steady)", \
-         mono using (column("sigma_m")*1e6):(near(column("n_g_m3"), 1e10) ? column("f_stick") : NaN) smooth unique with linespoints lw 2 pt 6 dt 2 lc rgb "black" title "one size: 1 - exp(-W_{ad}/T_1) (estimate, cloud.tsv)"
-  } else {
-    plot data using (column("sigma_m")*1e6):(at(1e10, "f_stick_self")) smooth unique with linespoints lw 2 pt 7 lc rgb "#d62728" title "MRN bins: f_{stick}(k, k) at the steady T_k (steady)"
-  }
+  plot data using (column("sigma_m")*1e6):(at(1e10, "f_stick_self")) smooth unique with linespoints lw 2 pt 7 lc rgb "#d62728" title "MRN bins: f_{stick}(k, k) at the steady T_k (steady)", \
+       $mono using 1:2 smooth unique with linespoints lw 2 pt 6 dt 2 lc rgb "black" title "one size: 1 - exp(-W_{ad}/T_1) (estimate, cloud.tsv)"
   unset multiplot
   unset output
 }

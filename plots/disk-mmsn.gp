@@ -27,10 +27,15 @@ plot data using (column("disk.r_AU")):(column("disk.dust_to_gas")):(column("sigm
 set table $points
 plot data using (column("disk.r_AU")):(column("disk.dust_to_gas")):(column("bounce_pair_fraction")):(column("bounce_collision_fraction")):(column("f_stick_collisions")):(column("sigma_stick_self_m")):(column("k")) with table
 unset table
+# without tables/mmsn.tsv (sweeps/mmsn.ini) the monodisperse curve is left out
 if (have_mono) {
   set table $mono
   plot mono using (column("r_AU")):(column("sigma_m")):(column("sigma_c_um")) with table
   unset table
+} else {
+  set print $mono
+  print "NaN NaN NaN"
+  unset print
 }
 set datafile separator whitespace
 unset datafile columnheaders
@@ -66,15 +71,9 @@ do for [fmt in "png pdf"] {
   set ylabel "diameter [{/Symbol m}m]"
   set yrange [5e-3:0.3]
   set key top right box font ",9"
-  # the monodisperse curve needs tables/mmsn.tsv (sweeps/mmsn.ini); without it, the MRN ones
-  if (have_mono) {
-    plot $mono using 1:(abs($2 - 1e-6) < 1e-9 ? $3 : NaN) smooth unique with linespoints lw 2 pt 7 lc rgb "black" title "monodisperse {/Symbol s}_c: T_1 = W_{ad} (estimate, mmsn.tsv)", \
+  plot $mono using 1:(abs($2 - 1e-6) < 1e-9 ? $3 : NaN) smooth unique with linespoints lw 2 pt 7 lc rgb "black" title "monodisperse {/Symbol s}_c: T_1 = W_{ad} (estimate, mmsn.tsv)", \
        $points using 1:(first(0.01, 6)*1e6) smooth unique with steps lw 2 lc rgb "#ff7f0e" title "MRN: smallest bin that sticks to itself (0.01)", \
        $points using 1:(first(100, 6)*1e6) smooth unique with points pt 6 ps 1.6 lc rgb "#9467bd" title "MRN: the same at dust/gas 100"
-  } else {
-    plot $points using 1:(first(0.01, 6)*1e6) smooth unique with steps lw 2 lc rgb "#ff7f0e" title "MRN: smallest bin that sticks to itself (0.01)", \
-         $points using 1:(first(100, 6)*1e6) smooth unique with points pt 6 ps 1.6 lc rgb "#9467bd" title "MRN: the same at dust/gas 100"
-  }
   unset multiplot
   unset output
 }
