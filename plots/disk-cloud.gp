@@ -5,7 +5,7 @@
 # monodisperse estimator's f_stick at the same n_g = 1e10 m^-3 (tables/cloud.tsv).
 if (!exists("data")) data = "tables/disk-cloud.tsv"
 if (!exists("out")) out = "plots/disk-cloud"
-if (!exists("mono")) mono = data[1:strlen(data) - strlen("disk-cloud.tsv")]."cloud.tsv"
+if (!exists("mono")) mono = system("dirname '".data."'")."/cloud.tsv" # beside the table
 set datafile separator "\t"
 set datafile columnheaders
 set datafile missing NaN

@@ -7,7 +7,7 @@
 # smallest MRN bin that sticks to itself, sigma_stick_self_m).
 if (!exists("data")) data = "tables/disk-mmsn.tsv"
 if (!exists("out")) out = "plots/disk-mmsn"
-if (!exists("mono")) mono = data[1:strlen(data) - strlen("disk-mmsn.tsv")]."mmsn.tsv"
+if (!exists("mono")) mono = system("dirname '".data."'")."/mmsn.tsv" # beside the table
 have_mono = system("[ -r '".mono."' ] && echo 1 || echo 0") + 0
 set datafile separator "\t"
 set datafile columnheaders
