@@ -236,6 +236,21 @@ run "$dir/clash.ini"; rc=$?
   pass "row = all: a column named as a scalar is refused, no table written" ||
   fail "row = all: name clash" "rc=$rc $(cat "$dir/run.err")"
 
+# critical_sizes.sh puts the smallest self-sticking bin of disk-mmsn (dust/gas 0.01) beside
+# sigma_c of mmsn at the same radius
+mkdir -p "$dir/cs"
+cp "$dir/tables/tiny-mmsn.tsv" "$dir/cs/disk-mmsn.tsv"
+sed 's/^r_AU = .*/r_AU = 1, 10/; s/^sigma_m = .*/sigma_m = 1e-6/' "$top/sweeps/mmsn.ini" > "$dir/cs-mmsn.ini"
+"$bin" sweep all "$dir/cs-mmsn.ini" -d "$dir/cs-work" -o "$dir/cs/mmsn.tsv" > /dev/null 2>&1
+sh "$top/sweeps/critical_sizes.sh" "$dir/cs" > "$dir/cs.tsv" 2>&1
+want=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  $c["k"] == 1 && $c["disk.dust_to_gas"] == 0.01 { print $c["r_AU"], $c["sigma_stick_self_m"] }' "$dir/cs/disk-mmsn.tsv" | sort)
+got=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  $1 == "mmsn" && $c["sigma_stick_self_status"] != "nan" { print $c["r_AU"], $c["sigma_stick_self_m"] }' "$dir/cs.tsv" | sort)
+[ -n "$want" ] && [ "$(echo "$want" | wc -l)" = 2 ] && [ "$got" = "$want" ] &&
+  pass "critical_sizes.tsv: sigma_stick_self_m of disk-mmsn beside sigma_c at both radii" ||
+  fail "critical_sizes.tsv: sigma_stick_self_m" "want '$want' got '$got'"
+
 # --- zip: the named keys vary together (3 tuples x 2 sizes = 6 points, not 18)
 cat > "$dir/zip.ini" <<'INI'
 [sweep]
