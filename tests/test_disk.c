@@ -12,44 +12,9 @@
 #include "check.h"
 #include "disk.h"
 #include "engine.h"
+#include "records.h"
 
 static char dir[] = "/tmp/dg_test_disk_XXXXXX";
-
-/* Write `text` to dir/name.ini and load it with the overrides (NULL-ended). */
-static int load(struct dg_scene *s, const char *name, const char *text, ...) {
-  char path[256], *ov[16];
-  snprintf(path, sizeof path, "%s/%s.ini", dir, name);
-  FILE *f = fopen(path, "w");
-  fputs(text, f);
-  fclose(f);
-  va_list ap;
-  va_start(ap, text);
-  int n = 0;
-  for (char *o; n < 16 && (o = va_arg(ap, char *));) ov[n++] = o;
-  va_end(ap);
-  return dg_scene_load(s, path, n, ov);
-}
-
-/* A scalar of a record by name (NaN if absent). */
-static double scalar(const struct dg_record *r, const char *name) {
-  for (int i = 0; i < r->nscalar; i++)
-    if (!strcmp(r->scalar[i].name, name)) return r->scalar[i].v;
-  return NAN;
-}
-
-/* Column `name` of row `row` (NaN if absent). */
-static double cell(const struct dg_record *r, long row, const char *name) {
-  for (int c = 0; c < r->ncol; c++)
-    if (!strcmp(r->col[c].name, name) && row < r->nrow) return r->cell[row * r->ncol + c];
-  return NAN;
-}
-
-static int run(const char *engine, const struct dg_scene *s, struct dg_record *r) {
-  const struct dg_engine *e = dg_engine_find(engine);
-  dg_record_init(r, engine, s);
-  int st = e->require(s);
-  return st ? st : e->run(s, r);
-}
 
 static const char *ONE_SIZE =
     "[mixture]\nkmax = 1\n[disk]\nT_g_K = 150\nn_g_m3 = 1e20\nsigma_m = 2e-8\n"
@@ -63,9 +28,9 @@ static void test_one_bin(void) {
                               "viscoelastic"}};
   for (int m = 0; m < 2; m++) {
     struct dg_record a, b;
-    int st = load(&s, "one", ONE_SIZE, models[m][0], models[m][1], NULL);
-    int sa = st ? st : run("estimate", &s, &a), sb = st ? st : run("steady", &s, &b);
-    double Te = scalar(&a, "T1_K"), Ts = cell(&b, 0, "T_K");
+    int st = load_scene(&s, dir, "one", ONE_SIZE, models[m][0], models[m][1], NULL);
+    int sa = st ? st : run_engine("estimate", &s, &a), sb = st ? st : run_engine("steady", &s, &b);
+    double Te = record_scalar(&a, "T1_K"), Ts = record_cell(&b, 0, "T_K");
     char name[128];
     snprintf(name, sizeof name, "one-bin disk steady T_K = estimate T1_K (%s)", models[m][2]);
     CHECK(!sa && !sb && fabs(Ts / Te - 1) < 1e-9 && fabs(Te / 150 - 1) > 1e-3, name,
@@ -91,26 +56,24 @@ static void test_list_is_kmers(void) {
                      "epsilon = 0.5\n";
   char t1[512], t2[512];
   snprintf(t1, sizeof t1, "%s[mixture]\ndistribution = size_list\nlist = kmers.txt\n", base);
-  snprintf(t2, sizeof t2, "%s[mixture]\nkmax = 30\ntheta = 3\n[disk]\n", base);
+  snprintf(t2, sizeof t2, "%s[mixture]\nkmax = %d\n", base, K);
   struct dg_record a, b;
-  int st = load(&s, "list", t1, NULL);
-  int sa = st ? st : run("steady", &s, &a);
-  /* the k-mer scene: [disk] given twice is refused, so the keys go on the command line */
-  st = load(&s, "kmer", "[disk]\nT_g_K = 150\nn_g_m3 = 1e20\nsigma_m = 3e-8\ndust_to_gas = "
-            "1e-3\n[collisions]\nmodel = constant\nepsilon = 0.5\n[mixture]\nkmax = 30\n", NULL);
-  int sb = st ? st : run("steady", &s, &b);
+  int st = load_scene(&s, dir, "list", t1, NULL);
+  int sa = st ? st : run_engine("steady", &s, &a);
+  /* the k-mer scene of the same gas: n_1 = dust_to_gas n_g */
+  st = load_scene(&s, dir, "kmer", t2, "disk.sigma_m=3e-8", "disk.dust_to_gas=1e-3", NULL);
+  int sb = st ? st : run_engine("steady", &s, &b);
   double worst = 0, wm = 0;
   for (long r = 0; !sa && !sb && r < K; r++) {
-    worst = fmax(worst, fabs(cell(&a, r, "T_K") / cell(&b, r, "T_K") - 1));
-    wm = fmax(wm, fabs(cell(&a, r, "m_kg") / cell(&b, r, "m_kg") - 1));
+    worst = fmax(worst, fabs(record_cell(&a, r, "T_K") / record_cell(&b, r, "T_K") - 1));
+    wm = fmax(wm, fabs(record_cell(&a, r, "m_kg") / record_cell(&b, r, "m_kg") - 1));
   }
-  double spread = !sa ? cell(&a, K - 1, "T_K") / cell(&a, 0, "T_K") - 1 : NAN;
+  double spread = !sa ? record_cell(&a, K - 1, "T_K") / record_cell(&a, 0, "T_K") - 1 : NAN;
   CHECK(!sa && !sb && a.nrow == K && b.nrow == K && worst < 1e-9 && wm < 1e-14 &&
             fabs(spread) > 1e-3,
         "size_list of diameters sigma_1 k^(1/3) = the k-mer mixture",
         "max |dT/T| %.2g, max |dm/m| %.2g, T_30/T_1 - 1 = %.3g (st %d %d %s)", worst, wm,
         spread, sa, sb, sa || sb ? dg_error_message() : "");
-  (void)t2;
   dg_record_free(&a), dg_record_free(&b);
 }
 
@@ -128,7 +91,7 @@ static void test_power_bins(void) {
   static struct dg_scene s;
   const char *qs[] = {"mixture.q=3.5", "mixture.q=1", "mixture.q=4"}; /* 1, 4: the log forms */
   for (int iq = 0; iq < 3; iq++) {
-    int st = load(&s, "pow",
+    int st = load_scene(&s, dir, "pow",
                   "[mixture]\ndistribution = size_power\nsigma_min_m = 1e-8\nsigma_max_m = "
                   "2e-5\nbins = 12\n[disk]\nT_g_K = 100\nn_g_m3 = 1e18\ndust_to_gas = 0.01\n"
                   "dust_to_gas_by = mass\n[collisions]\nepsilon = 0.8\n",
@@ -161,16 +124,16 @@ static void test_power_bins(void) {
 static void test_evolve_si(void) {
   static struct dg_scene s, s2;
   struct dg_record a, b;
-  int st = load(&s2, "ev2", ONE_SIZE, "collisions.epsilon=1", NULL);
-  int sb = st ? st : run("steady", &s2, &b);
-  double tau = sb ? NAN : cell(&b, 0, "tau_s"), worst = 0;
+  int st = load_scene(&s2, dir, "ev2", ONE_SIZE, "collisions.epsilon=1", NULL);
+  int sb = st ? st : run_engine("steady", &s2, &b);
+  double tau = sb ? NAN : record_cell(&b, 0, "tau_s"), worst = 0;
   char te[64];
   snprintf(te, sizeof te, "evolve.t_end=%.17g", 3 * tau);
-  st = load(&s, "ev", ONE_SIZE, "collisions.epsilon=1", "evolve.T0=600", te,
+  st = load_scene(&s, dir, "ev", ONE_SIZE, "collisions.epsilon=1", "evolve.T0=600", te,
             "evolve.samples=11", NULL);
-  int sa = st ? st : run("evolve", &s, &a);
+  int sa = st ? st : run_engine("evolve", &s, &a);
   for (long r = 0; !sa && r < a.nrow; r++) {
-    double t = cell(&a, r, "t_s"), T = cell(&a, r, "T_1_K");
+    double t = record_cell(&a, r, "t_s"), T = record_cell(&a, r, "T_1_K");
     worst = fmax(worst, fabs(T / (150 + 450 * exp(-t / tau)) - 1));
   }
   CHECK(!sa && !sb && a.nrow == 11 && worst < 1e-8 && tau > 0 && isfinite(tau),

@@ -36,6 +36,7 @@
 #include "check.h"
 #include "dsmc_run.h"
 #include "engine.h"
+#include "records.h"
 #include "simd.h"
 
 static char dir[] = "/tmp/dg_test_dsmc_disk_XXXXXX";
@@ -45,21 +46,6 @@ static const char *D16 =
     "q = 3.5\n[collisions]\nmodel = constant\nepsilon = 0.5\n[disk]\nT_g_K = 100\n"
     "n_g_m3 = 1e20\ndust_to_gas = 100\ndust_to_gas_by = mass\n[dsmc]\nN1 = 4000\n"
     "t_end = 0.15\ntransient = 0.012\nthreads = 1\n";
-
-/* Write `text` to dir/name.ini and load it with the overrides (NULL-ended). */
-static int load(struct dg_scene *s, const char *name, const char *text, ...) {
-  char path[256], *ov[16];
-  snprintf(path, sizeof path, "%s/%s.ini", dir, name);
-  FILE *f = fopen(path, "w");
-  fputs(text, f);
-  fclose(f);
-  va_list ap;
-  va_start(ap, text);
-  int n = 0;
-  for (char *o; n < 16 && (o = va_arg(ap, char *));) ov[n++] = o;
-  va_end(ap);
-  return dg_scene_load(s, path, n, ov);
-}
 
 static int fail_setup(const char *what) {
   printf("FAIL setup %s: %s\n", what, dg_error_message());
@@ -74,41 +60,24 @@ static int dsmc(const struct dg_scene *s, struct dg_dsmc_result *res) {
   return st;
 }
 
-static int engine(const char *name, const struct dg_scene *s, struct dg_record *r) {
-  const struct dg_engine *e = dg_engine_find(name);
-  dg_record_init(r, name, s);
-  int st = e->require(s);
-  return st ? st : e->run(s, r);
-}
-static double scalar(const struct dg_record *r, const char *name) {
-  for (int i = 0; i < r->nscalar; i++)
-    if (!strcmp(r->scalar[i].name, name)) return r->scalar[i].v;
-  return NAN;
-}
 static const char *text(const struct dg_record *r, const char *name) {
   for (int i = 0; i < r->nscalar; i++)
     if (!strcmp(r->scalar[i].name, name) && r->scalar[i].is_text) return r->scalar[i].text;
   return "";
 }
-static double cell(const struct dg_record *r, long row, const char *name) {
-  for (int c = 0; c < r->ncol; c++)
-    if (!strcmp(r->col[c].name, name) && row < r->nrow) return r->cell[row * r->ncol + c];
-  return NAN;
-}
-
 /* (a) and the inelastic half of (c): one run of D16. */
 static void test_d16(void) {
   static struct dg_scene s;
   struct dg_dsmc_result res;
   struct dg_record st;
-  if (load(&s, "d16", D16, NULL)) { fail_setup("d16"); return; }
-  if (engine("steady", &s, &st)) { fail_setup("steady"); return; }
+  if (load_scene(&s, dir, "d16", D16, NULL)) { fail_setup("d16"); return; }
+  if (run_engine("steady", &s, &st)) { fail_setup("steady"); return; }
   if (dsmc(&s, &res)) { fail_setup("dsmc d16"); dg_record_free(&st); return; }
   double Tg = res.disk->bins.T_g_K, worst = 0, cool = 1;
   int kw = 0, ok = res.K == 16 && st.nrow == 16, flagged = 0;
   for (int j = 0; ok && j < res.K; j++) {
     const struct dg_dsmc_row *w = &res.row[j];
-    double T = w->T.mean * Tg, err = w->T.err * Tg, Ts = cell(&st, j, "T_K");
+    double T = w->T.mean * Tg, err = w->T.err * Tg, Ts = record_cell(&st, j, "T_K");
     double tol = 3 * err + 0.05 * (Tg - Ts), r = fabs(T - Ts) / tol;
     printf("  d16 bin %2d: N_k %4llu DSMC %.3f +- %.3f K (flag %d) steady %.3f K own theory %.3f"
            " K (%.2f of the tolerance)\n", j + 1, (unsigned long long)res.d->cnt[j], T, err,
@@ -160,7 +129,7 @@ static void test_stick_elastic(void) {
     char seed[32];
     snprintf(seed, sizeof seed, "dsmc.seed=%d", 100 + m);
     struct dg_dsmc_result res;
-    if (load(&s, "elastic", D16, "collisions.epsilon=1", "dsmc.t_end=0.06", seed, NULL) ||
+    if (load_scene(&s, dir, "elastic", D16, "collisions.epsilon=1", "dsmc.t_end=0.06", seed, NULL) ||
         dsmc(&s, &res)) {
       fail_setup("elastic");
       return;
@@ -195,7 +164,7 @@ static int list_scene(struct dg_scene *s, const char *name, int n, const double 
            "[collisions]\nmodel = constant\nepsilon = 0.5\n[disk]\nT_g_K = 100\n"
            "n_g_m3 = 1e20\n[dsmc]\nN1 = %s\nt_end = 0.002\ntransient = 0.001\nthreads = 1\n",
            name, N1);
-  return load(s, name, txt, NULL);
+  return load_scene(s, dir, name, txt, NULL);
 }
 
 /* (b): which bins are kept, their grains, the names of the others, the theory column. */
@@ -203,14 +172,14 @@ static void test_dropped(void) {
   static struct dg_scene s;
   struct dg_record r;
   /* a contiguous tail: N1 = 2000 leaves bins 15 (96 grains) and 16 (77) out */
-  if (load(&s, "tail", D16, "dsmc.N1=2000", "dsmc.t_end=0.02", NULL)) { fail_setup("tail"); return; }
-  int st = engine("dsmc", &s, &r);
-  CHECK(!st && scalar(&r, "bins_dropped") == 2 && scalar(&r, "bins_kept") == 14 &&
+  if (load_scene(&s, dir, "tail", D16, "dsmc.N1=2000", "dsmc.t_end=0.02", NULL)) { fail_setup("tail"); return; }
+  int st = run_engine("dsmc", &s, &r);
+  CHECK(!st && record_scalar(&r, "bins_dropped") == 2 && record_scalar(&r, "bins_kept") == 14 &&
             !strcmp(text(&r, "dropped_bins"), "15-16") && strstr(r.note, "15-16") &&
-            r.nrow == 14 && cell(&r, 13, "k") == 14,
+            r.nrow == 14 && record_cell(&r, 13, "k") == 14,
         "dropped tail: bins 15-16 named in the output and the note (stderr)",
         "status %d, kept %g dropped %g '%s', %ld rows; note '%.80s'", st,
-        scalar(&r, "bins_kept"), scalar(&r, "bins_dropped"), text(&r, "dropped_bins"), r.nrow,
+        record_scalar(&r, "bins_kept"), record_scalar(&r, "bins_dropped"), text(&r, "dropped_bins"), r.nrow,
         r.note);
   dg_record_free(&r);
   /* patterns: N1 n_k/n_1 whole numbers, so that the DSMC's densities are the bins' own */
@@ -234,14 +203,14 @@ static void test_dropped(void) {
     char nm[32];
     snprintf(nm, sizeof nm, "%s_kept", c[t].name);
     struct dg_record sr;
-    int ss = list_scene(&s, nm, nk, ks, kn, "1000") || engine("steady", &s, &sr);
+    int ss = list_scene(&s, nm, nk, ks, kn, "1000") || run_engine("steady", &s, &sr);
     int ok = !ss && !strcmp(res.disk->dropped_list, c[t].dropped) && sr.nrow == nk;
     double worst = 0, N1 = atof(c[t].N1);
     for (int j = 0; ok && j < nk; j++) {
       int b = c[t].kept[j];
       ok = res.bin[j] == b &&
            res.d->cnt[j] == (uint64_t)floor(N1 * c[t].n[b - 1] / c[t].n[0] * (1 + 1e-12));
-      worst = fmax(worst, fabs(res.row[j].T_theory * 100 / cell(&sr, j, "T_K") - 1));
+      worst = fmax(worst, fabs(res.row[j].T_theory * 100 / record_cell(&sr, j, "T_K") - 1));
     }
     char name[160];
     snprintf(name, sizeof name, "dropped %s: bins %s out, N_k = floor(N1 n_k/n_1), theory = "
@@ -260,7 +229,7 @@ static void test_dropped(void) {
         "disk scene with decreasing sizes: DG_EINPUT", "status %d: %s", st, dg_error_message());
   /* min_grains above every bin */
   struct dg_dsmc_result res;
-  if (load(&s, "none", D16, "dsmc.min_grains=5000", NULL)) { fail_setup("none"); return; }
+  if (load_scene(&s, dir, "none", D16, "dsmc.min_grains=5000", NULL)) { fail_setup("none"); return; }
   st = dsmc(&s, &res);
   CHECK(st == DG_EINPUT && strstr(dg_error_message(), "dsmc.min_grains") &&
             strstr(dg_error_message(), "no bin"),
@@ -272,7 +241,7 @@ static void test_dropped(void) {
  * forms (simd.h), the portable ones and the unstaged reference give the same counts. */
 static void test_forms(void) {
   static struct dg_scene s;
-  if (load(&s, "forms", D16, "dsmc.t_end=0.02", "dsmc.threads=2", NULL)) { fail_setup("forms"); return; }
+  if (load_scene(&s, dir, "forms", D16, "dsmc.t_end=0.02", "dsmc.threads=2", NULL)) { fail_setup("forms"); return; }
   uint64_t h[3] = {0, 0, 0}, coll[3] = {0, 0, 0};
   for (int u = 0; u < 3; u++) {
     struct dg_dsmc_opts eo = {.unstaged = u == 2};

@@ -25,6 +25,7 @@
 #include "astro.h"
 #include "check.h"
 #include "engine.h"
+#include "records.h"
 #include "sticking.h"
 
 static const double kB = GSL_CONST_MKSA_BOLTZMANN;
@@ -51,14 +52,6 @@ static struct dg_scene *scene(const char *text, int n, char **ov) {
     exit(1);
   }
   return &s;
-}
-
-/* Run engine `name` on s into rec: its require and its run, the first status. */
-static int run(const char *name, const struct dg_scene *s, struct dg_record *rec) {
-  const struct dg_engine *e = dg_engine_find(name);
-  dg_record_init(rec, name, s);
-  int st = e->require(s);
-  return st ? st : e->run(s, rec);
 }
 
 static double scalar(const struct dg_record *r, const char *name) {
@@ -210,7 +203,7 @@ static void test_matrix(void) {
 static void test_one_bin(void) {
   struct dg_scene *s = scene(ONE, 0, NULL);
   struct dg_record es, st;
-  int a = run("estimate", s, &es), b = run("steady", s, &st);
+  int a = run_engine("estimate", s, &es), b = run_engine("steady", s, &st);
   double fe = scalar(&es, "f_stick"), fs = cell(&st, 0, "f_stick_self");
   CHECK(!a && !b && st.nrow == 1 && fe > 0.05 && fe < 0.95 && fabs(fs - fe) <= 1e-12 * fe,
         "one bin: steady's f_stick_self = estimate's f_stick", "%.17g / %.17g (T_1 %.17g K / "
@@ -282,7 +275,7 @@ static void test_h5(void) {
   char *ov = "output.pairs=1";
   s = scene(SIX, 1, &ov);
   struct dg_record pr;
-  int st = run("steady", s, &pr);
+  int st = run_engine("steady", s, &pr);
   hid_t f = H5Fopen(h5p, H5F_ACC_RDONLY, H5P_DEFAULT);
   CHECK(!st && f >= 0, "the pair table and the file", "%s", st ? dg_error_message() : h5p);
   if (st || f < 0) return;
@@ -356,8 +349,8 @@ static void test_pairs_rules(void) {
                                       "f_stick_self", "bounce_self"};
   char *ov[3] = {"output.pairs=1", "output.species=2,4-5", "output.full=0"};
   struct dg_record pr, br, sr;
-  int a = run("steady", scene(SIX, 1, ov), &pr);
-  int b = run("steady", scene(SIX, 0, NULL), &br);
+  int a = run_engine("steady", scene(SIX, 1, ov), &pr);
+  int b = run_engine("steady", scene(SIX, 0, NULL), &br);
   int ok = !a && !b && pr.ncol == 10 && br.ncol == 10;
   for (int c = 0; ok && c < 10; c++)
     ok = !strcmp(pr.col[c].name, pcols[c]) && !strcmp(br.col[c].name, bcols[c]);
@@ -405,7 +398,7 @@ static void test_pairs_rules(void) {
         "themselves, the first is bin %d, %g m", sticky, first + 1, scalar(&br, "sigma_stick_self_m"));
   dg_record_free(&pr);
   /* output.species: the pairs of selected bins only; the scalars still over all bins */
-  a = run("steady", scene(SIX, 2, ov), &sr);
+  a = run_engine("steady", scene(SIX, 2, ov), &sr);
   static const int want[][2] = {{2, 2}, {2, 4}, {2, 5}, {4, 4}, {4, 5}, {5, 5}};
   ok = !a && sr.nrow == 6;
   for (int j = 0; ok && j < 6; j++)
@@ -417,14 +410,14 @@ static void test_pairs_rules(void) {
   dg_record_free(&br);
   /* refused: a reduced-unit scene, output.full = 0; both name output.pairs, exit status 2 */
   const char *reason, *key;
-  a = run("steady", scene(REDUCED, 1, ov), &sr);
+  a = run_engine("steady", scene(REDUCED, 1, ov), &sr);
   key = dg_scene_failed_key(&reason);
   CHECK(a == DG_EINPUT && key && !strcmp(key, "output.pairs") && strstr(reason, "metres"),
         "output.pairs = 1 in a reduced-unit scene: refused, naming the key", "%s",
         dg_error_message());
   dg_record_free(&sr);
   char *ov2[2] = {"output.pairs=1", "output.full=0"};
-  a = run("steady", scene(SIX, 2, ov2), &sr);
+  a = run_engine("steady", scene(SIX, 2, ov2), &sr);
   key = dg_scene_failed_key(&reason);
   CHECK(a == DG_EINPUT && key && !strcmp(key, "output.pairs") && strstr(reason, "output.full"),
         "output.pairs = 1 with output.full = 0: refused, naming the key", "%s",
