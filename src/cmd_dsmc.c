@@ -142,7 +142,7 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
   dg_record_num(f, "N", (double)d->N);
   dg_record_num(f, "K", d->K);
   if (dd) {
-    dg_disk_record_units(f, &dd->bins);
+    dg_disk_record_units(f, &dd->bins, &res->r);
     dg_record_num(f, "bins", dd->bins.K);
     dg_record_num(f, "bins_kept", d->K);
     dg_record_num(f, "bins_dropped", dd->dropped);

@@ -203,7 +203,7 @@ int dg_engine_steady(const struct dg_scene *s0, struct dg_record *rec) {
   double t2 = wall();
   dg_record_text(rec, "restitution", r.name);
   dg_record_num(rec, "K", mx.K);
-  if (t.disk) dg_disk_record_units(rec, &t.d);
+  if (t.disk) dg_disk_record_units(rec, &t.d, &r);
   dg_record_num(rec, "T_g", mx.T_g);
   dg_record_num(rec, "gamma_1", mx.gamma[0]);
   warn_validity(rec, &mx, &r, s->output.full ? T[0] : T1s);
@@ -300,7 +300,7 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
   dg_record_text(rec, "stepper", stepper);
   dg_record_num(rec, "steps", (double)steps);
   if (th.disk) {
-    dg_disk_record_units(rec, &th.d);
+    dg_disk_record_units(rec, &th.d, &r);
     dg_record_num(rec, "t_stop_s", t[done - 1] * tu);
   } else {
     dg_record_num(rec, "t_stop", t[done - 1]);

@@ -256,7 +256,8 @@ void dg_disk_scene(const struct dg_scene *s, const struct dg_disk *d, struct dg_
   r->dsmc.T0 = dg_scene_given(s, "dsmc.T0") ? s->dsmc.T0 / d->T_g_K : 1;
 }
 
-void dg_disk_record_units(struct dg_record *rec, const struct dg_disk *d) {
+void dg_disk_record_units(struct dg_record *rec, const struct dg_disk *d,
+                          const struct dg_restitution *r) {
   dg_record_num(rec, "time_unit_s", d->time_s);
   dg_record_num(rec, "temperature_unit_K", d->T_g_K);
   dg_record_num(rec, "mass_unit_kg", d->mass_kg);
@@ -266,4 +267,5 @@ void dg_disk_record_units(struct dg_record *rec, const struct dg_disk *d) {
   if (isfinite(d->r_AU)) dg_record_num(rec, "r_AU", d->r_AU);
   dg_record_num(rec, "dust_to_gas_mass", d->dust_to_gas_mass);
   dg_record_num(rec, "dust_to_gas_number", d->dust_to_gas_number);
+  if (r->varies) dg_record_num(rec, "akappa_11", r->akappa);
 }

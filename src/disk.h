@@ -38,9 +38,12 @@ int dg_disk_mixture(const struct dg_disk *d, const struct dg_scene *s, struct dg
 /* The scene `s` with its evolve and dsmc times [s] and temperatures [K] in the reduced units
  * of d, gas.T_g = 1: what the solvers read (evolve.T0, dsmc.T0 default to T_g). */
 void dg_disk_scene(const struct dg_scene *s, const struct dg_disk *d, struct dg_scene *r);
-/* Bin properties as scalars and columns: the unit scales and the gas (time_unit_s, ...). */
+/* The unit scales and the gas as scalars (time_unit_s, ...), and for viscoelastic grains the
+ * pair constant akappa_11 = A kappa_11^(2/5) of the first bin's pair in reduced units (the
+ * pair (k, i) has akappa_11 G^(1/10), docs/disk.md). */
 struct dg_record;
-void dg_disk_record_units(struct dg_record *rec, const struct dg_disk *d);
+void dg_disk_record_units(struct dg_record *rec, const struct dg_disk *d,
+                          const struct dg_restitution *r);
 /* A kappa^(2/5) of two equal grains of diameter sigma and mass m [SI], times v_u^(1/5) of
  * velocity unit v_u: the reduced akappa of Eq. epsx (docs/corrections.md §2). */
 double dg_disk_akappa(const struct dg_material_params *mt, double sigma, double m, double v_u);

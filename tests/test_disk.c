@@ -36,6 +36,14 @@ static void test_one_bin(void) {
     CHECK(!sa && !sb && fabs(Ts / Te - 1) < 1e-9 && fabs(Te / 150 - 1) > 1e-3, name,
           "estimate %.15g K, steady %.15g K, rel %.2g (st %d %d: %s)", Te, Ts, Ts / Te - 1,
           sa, sb, sa || sb ? dg_error_message() : "");
+    if (m == 1) { /* the pair constant it states: A kappa_11^(2/5) v_u^(1/5), corrected kappa */
+      const struct dg_material_params *mt = &s.material;
+      double sg = 2e-8, m1 = M_PI * sg * sg * sg * mt->rho_kg_m3 / 6;
+      double kappa = pow(1.5, 1.5) * mt->Y_Pa * sqrt(sg / 4) / ((1 - mt->nu * mt->nu) * m1 / 2);
+      double vu = sg / record_scalar(&b, "time_unit_s");
+      CHECK_REL(record_scalar(&b, "akappa_11"), 2e-11 * pow(kappa, 0.4) * pow(vu, 0.2), 1e-13,
+                "a viscoelastic disk scene states its pair constant akappa_11 (docs/corrections.md §2)");
+    }
     dg_record_free(&a), dg_record_free(&b);
   }
 }
