@@ -5,30 +5,52 @@
 # by a "# block" line; gnuplot's `index`); plots: plots/fig*.png and .pdf (figures/fig*.gp).
 # SCALE=paper runs the DSMC at the paper's N1 = 3e8 (kmax = 669 for Fig. 1; Fig. 2 with
 # 1.5e7 grains per species). Environment: DG_BIN (default bin/dustgas), DG_TABLES (tables),
-# DG_PLOTS (plots).
+# DG_PLOTS (plots), DG_CACHE (figures/cache).
+# Each parameter set's blocks are kept in DG_CACHE under a key of the program's source checksum,
+# the scene file and the overrides: an interrupted run, started again, redoes only the parameter
+# sets it had not finished (a SCALE=paper run takes hours).
 set -eu
 cd "$(dirname "$0")/.."
 scale=${1:-default}
 bin=${DG_BIN:-bin/dustgas}
 TABLES=${DG_TABLES:-tables}
 PLOTS=${DG_PLOTS:-plots}
+CACHE=${DG_CACHE:-figures/cache}
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
-mkdir -p "$TABLES" "$PLOTS"
+mkdir -p "$TABLES" "$PLOTS" "$CACHE"
 case $scale in
   default) big1=""; big2="" ;;
   paper) big1="dsmc.N1=3e8 mixture.kmax=669"; big2="dsmc.N1=1.5e7" ;;
   *) echo "figures: SCALE must be default or paper, not '$scale'" >&2; exit 2 ;;
 esac
 start=$(date +%s)
+sources=$("$bin" --version | sed -n 's/.* sources //p')
+
+# cached KEYTEXT...: true (and appends the kept blocks and wall line) when a parameter set with
+# this key was finished before; else sets $key for store()
+cached() {
+  key=$(printf '%s\n' "$sources" "$*" | cat - "$scene" | md5sum | cut -c1-16)
+  [ -f "$CACHE/$key.blk" ] || return 1
+  cat "$CACHE/$key.blk" >> "$out"; cat "$CACHE/$key.wall" >> "$work/walls"
+  echo "figures: $label: kept from $CACHE/$key.blk" >&2
+}
+# store BLOCKFILE WALLLINE: keep a finished parameter set's blocks under $key, then append them
+store() {
+  printf '%s\n' "$2" > "$CACHE/$key.wall.tmp" && mv "$CACHE/$key.wall.tmp" "$CACHE/$key.wall"
+  cp "$1" "$CACHE/$key.blk.tmp" && mv "$CACHE/$key.blk.tmp" "$CACHE/$key.blk"
+  cat "$1" >> "$out"; printf '%s\n' "$2" >> "$work/walls"
+}
 
 # dataset NAME.h5 PATH: the dataset as rows of numbers
 dataset() { h5dump -y -w 0 -d "$2" -o "$work/ds.txt" "$1" >/dev/null && tr -d ',' < "$work/ds.txt" | sed '/^ *$/d'; }
 
 # curves OUT SCENE LABEL overrides...: append a DSMC block, an evolve block and the analytic
-# T_1 (Eq. Tempconst for constant eps, EqT1 for viscoelastic) for one parameter set.
+# T_1 (Eq. Tempconst for constant eps, EqT1 for viscoelastic) for one parameter set; $big (the
+# SCALE=paper overrides) applies to all three, so the theory has the DSMC's K.
 curves() {
   out=$1 scene=$2 label=$3; shift 3
-  t0=$(date +%s)
+  cached "$label" "$@" $big && return 0
+  t0=$(date +%s); : > "$work/c.blk"
   "$bin" dsmc "$scene" "$@" $big -o "$work/d.h5" > "$work/d.tsv" 2>"$work/d.err" ||
     { cat "$work/d.err" >&2; exit 1; }
   ks=$(dataset "$work/d.h5" /observables/temperature/species | tr -s ' \n' ' ')
@@ -39,19 +61,19 @@ curves() {
     dataset "$work/d.h5" /observables/temperature/value | paste -d ' ' "$work/t.txt" - |
       awk '{ printf "%s", $1; for (i = 2; i <= NF; i++) printf "\t%s", $i; printf "\n" }'
     printf '\n\n'
-  } >> "$out"
-  "$bin" evolve "$scene" "$@" > "$work/e.tsv"
+  } >> "$work/c.blk"
+  "$bin" evolve "$scene" "$@" $big > "$work/e.tsv"
   {
     printf '# block evolve %s (stepper %s)\n' "$label" "$(sed -n 's/^# stepper = //p' "$work/e.tsv")"
     grep -v '^#' "$work/e.tsv"
     printf '\n\n'
-  } >> "$out"
-  "$bin" steady "$scene" "$@" output.full=0 > "$work/s.tsv"
+  } >> "$work/c.blk"
+  "$bin" steady "$scene" "$@" $big output.full=0 > "$work/s.tsv"
   T1=$(sed -n 's/^# T1_single = //p' "$work/s.tsv")
   tend=$(sed -n 's/^# t_stop = //p' "$work/e.tsv")
-  printf '# block analytic %s: T_1 = B T_g\nt\tT_1\n0\t%s\n%s\t%s\n\n\n' "$label" "$T1" "$tend" "$T1" >> "$out"
-  printf '# wall_s %s = %d (dsmc %s)\n' "$label" $(( $(date +%s) - t0 )) \
-    "$(sed -n 's/^# N = //p' "$work/d.tsv") grains" >> "$work/walls"
+  printf '# block analytic %s: T_1 = B T_g\nt\tT_1\n0\t%s\n%s\t%s\n\n\n' "$label" "$T1" "$tend" "$T1" >> "$work/c.blk"
+  store "$work/c.blk" "$(printf '# wall_s %s = %d (dsmc %s)' "$label" $(( $(date +%s) - t0 )) \
+    "$(sed -n 's/^# N = //p' "$work/d.tsv") grains")"
 }
 
 # figure NAME: header, then the blocks, then the plot
@@ -84,16 +106,22 @@ three fig2 scenes/fig2.ini "$big2" "eps=0.9 T_g=1|collisions.epsilon=0.9" \
 # theory at the DSMC's K and at K = 669, and the single equation EqT1 (T_k = T_1)
 big=$big1
 begin fig-steady
-t0=$(date +%s)
-"$bin" dsmc scenes/fig1a.ini output.species=all $big > "$work/d.tsv" 2>"$work/d.err" ||
-  { cat "$work/d.err" >&2; exit 1; }
-K=$(sed -n 's/^# K = //p' "$work/d.tsv")
-{
-  printf '# block dsmc eps=0.7 T_g=1 K=%s: T_k/T_1 with its error (T_k_err/T_1)\n' "$K"
-  printf 'k\tN_k\tT_k_over_T_1\terr\n'
-  awk -F'\t' '/^#/ || $1 == "k" { next } { if (!T1) T1 = $3; printf "%s\t%s\t%.9g\t%.3g\n", $1, $2, $3 / T1, $4 / T1 }' "$work/d.tsv"
-  printf '\n\n'
-} >> "$work/fig-steady.tsv"
+out=$work/fig-steady.tsv scene=scenes/fig1a.ini label=steady
+if ! cached steady output.species=all $big; then
+  t0=$(date +%s)
+  "$bin" dsmc "$scene" output.species=all $big > "$work/d.tsv" 2>"$work/d.err" ||
+    { cat "$work/d.err" >&2; exit 1; }
+  {
+    printf '# block dsmc eps=0.7 T_g=1 K=%s: T_k/T_1 with its error (T_k_err/T_1)\n' \
+      "$(sed -n 's/^# K = //p' "$work/d.tsv")"
+    printf 'k\tN_k\tT_k_over_T_1\terr\n'
+    awk -F'\t' '/^#/ || $1 == "k" { next } { if (!T1) T1 = $3; printf "%s\t%s\t%.9g\t%.3g\n", $1, $2, $3 / T1, $4 / T1 }' "$work/d.tsv"
+    printf '\n\n'
+  } > "$work/c.blk"
+  store "$work/c.blk" "$(printf '# wall_s steady = %d (dsmc %s grains)' $(( $(date +%s) - t0 )) \
+    "$(sed -n 's/^# N = //p' "$work/d.tsv")")"
+fi
+K=$(sed -n 's/^# block dsmc .* K=\([0-9]*\):.*/\1/p' "$out")
 for KK in $K 669; do
   "$bin" steady scenes/fig1a.ini mixture.kmax=$KK output.species=all > "$work/s.tsv"
   { printf '# block theory full K=%s\nk\tT_k_over_T_1\n' "$KK"
@@ -102,6 +130,5 @@ for KK in $K 669; do
 done
 T1s=$(sed -n 's/^# T1_single = //p' "$work/s.tsv"); T1f=$(sed -n 's/^# T1_full = //p' "$work/s.tsv")
 printf '# block single equation EqT1: T_k = T_1 = %s (full system T_1 = %s)\nk\tT_k_over_T_1\n1\t1\n669\t1\n\n\n' "$T1s" "$T1f" >> "$work/fig-steady.tsv"
-printf '# wall_s steady = %d\n' $(( $(date +%s) - t0 )) >> "$work/walls"
 finish fig-steady
 echo "figures: done in $(( $(date +%s) - start )) s: tables/fig*.tsv, plots/fig*.png and .pdf"
