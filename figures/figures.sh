@@ -7,7 +7,7 @@
 # 1.5e7 grains per species). Environment: DG_BIN (default bin/dustgas), DG_TABLES (tables),
 # DG_PLOTS (plots), DG_CACHE (figures/cache).
 # Each parameter set's blocks are kept in DG_CACHE under a key of the program's source checksum,
-# the scene file and the overrides: an interrupted run, started again, redoes only the parameter
+# this script, the scene file and the overrides: an interrupted run, started again, redoes only the parameter
 # sets it had not finished (a SCALE=paper run takes hours).
 set -eu
 cd "$(dirname "$0")/.."
@@ -24,13 +24,13 @@ case $scale in
   *) echo "figures: SCALE must be default or paper, not '$scale'" >&2; exit 2 ;;
 esac
 start=$(date +%s)
-sources=$("$bin" --version | sed -n 's/.* sources //p')
+sources="$("$bin" --version | sed -n 's/.* sources //p') $(md5sum < figures/figures.sh)"
 
 # cached KEYTEXT...: true (and appends the kept blocks and wall line) when a parameter set with
 # this key was finished before; else sets $key for store()
 cached() {
   key=$(printf '%s\n' "$sources" "$*" | cat - "$scene" | md5sum | cut -c1-16)
-  [ -f "$CACHE/$key.blk" ] || return 1
+  if [ ! -f "$CACHE/$key.blk" ]; then echo "figures: $label: running ($(date +%H:%M))" >&2; return 1; fi
   cat "$CACHE/$key.blk" >> "$out"; cat "$CACHE/$key.wall" >> "$work/walls"
   echo "figures: $label: kept from $CACHE/$key.blk" >&2
 }
@@ -51,8 +51,7 @@ curves() {
   out=$1 scene=$2 label=$3; shift 3
   cached "$label" "$@" $big && return 0
   t0=$(date +%s); : > "$work/c.blk"
-  "$bin" dsmc "$scene" "$@" $big -o "$work/d.h5" > "$work/d.tsv" 2>"$work/d.err" ||
-    { cat "$work/d.err" >&2; exit 1; }
+  "$bin" dsmc "$scene" "$@" $big -o "$work/d.h5" > "$work/d.tsv" || exit 1
   ks=$(dataset "$work/d.h5" /observables/temperature/species | tr -s ' \n' ' ')
   {
     printf '# block dsmc %s: t then T_k for k = %s\n' "$label" "$ks"
@@ -109,8 +108,7 @@ begin fig-steady
 out=$work/fig-steady.tsv scene=scenes/fig1a.ini label=steady
 if ! cached steady output.species=all $big; then
   t0=$(date +%s)
-  "$bin" dsmc "$scene" output.species=all $big > "$work/d.tsv" 2>"$work/d.err" ||
-    { cat "$work/d.err" >&2; exit 1; }
+  "$bin" dsmc "$scene" output.species=all $big > "$work/d.tsv" || exit 1
   {
     printf '# block dsmc eps=0.7 T_g=1 K=%s: T_k/T_1 with its error (T_k_err/T_1)\n' \
       "$(sed -n 's/^# K = //p' "$work/d.tsv")"
