@@ -4,11 +4,11 @@
 # Data: tables/fig*.tsv (blocks separated by two blank lines, one per curve set, each headed
 # by a "# block" line; gnuplot's `index`); plots: plots/fig*.png and .pdf (figures/fig*.gp).
 # SCALE=paper runs the DSMC at the paper's N1 = 3e8 (kmax = 669 for Fig. 1; Fig. 2 with
-# 1.5e7 grains per species). Environment: DG_BIN (default bin/dustgas), DG_TABLES (tables),
-# DG_PLOTS (plots), DG_CACHE (figures/cache).
-# Each parameter set's blocks are kept in DG_CACHE under a key of the program's source checksum,
-# this script, the scene file and the overrides: an interrupted run, started again, redoes only the parameter
-# sets it had not finished (a SCALE=paper run takes hours).
+# 1.5e7 grains per species) and names its outputs fig*-paper.tsv, .png, .pdf.
+# Environment: DG_BIN (default bin/dustgas), DG_TABLES (tables), DG_PLOTS (plots), DG_CACHE
+# (figures/cache). Each parameter set's blocks are kept in DG_CACHE under a key of the
+# program's source checksum, this script, the scene file and the overrides: an interrupted
+# run, started again, redoes only the parameter sets it had not finished.
 set -eu
 cd "$(dirname "$0")/.."
 scale=${1:-default}
@@ -19,8 +19,8 @@ CACHE=${DG_CACHE:-figures/cache}
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 mkdir -p "$TABLES" "$PLOTS" "$CACHE"
 case $scale in
-  default) big1=""; big2="" ;;
-  paper) big1="dsmc.N1=3e8 mixture.kmax=669"; big2="dsmc.N1=1.5e7" ;;
+  default) big1=""; big2=""; sfx="" ;;
+  paper) big1="dsmc.N1=3e8 mixture.kmax=669"; big2="dsmc.N1=1.5e7"; sfx=-paper ;;
   *) echo "figures: SCALE must be default or paper, not '$scale'" >&2; exit 2 ;;
 esac
 start=$(date +%s)
@@ -79,9 +79,10 @@ curves() {
 begin() { : > "$work/$1.tsv"; : > "$work/walls"; }
 finish() {
   { printf '# %s figure %s (figures/figures.sh %s)\n' "$("$bin" --version 2>/dev/null | head -1)" "$1" "$scale"
-    cat "$work/walls"; cat "$work/$1.tsv"; } > "$TABLES/$1.tsv.tmp"
-  mv "$TABLES/$1.tsv.tmp" "$TABLES/$1.tsv"
-  gnuplot -e "data='$TABLES/$1.tsv'; out='$PLOTS/$1'; scale='$scale'" "figures/$1.gp"
+    cat "$work/walls"; cat "$work/$1.tsv"; } > "$TABLES/$1$sfx.tsv.tmp"
+  mv "$TABLES/$1$sfx.tsv.tmp" "$TABLES/$1$sfx.tsv"
+  gnuplot -e "data='$TABLES/$1$sfx.tsv'; out='$PLOTS/$1$sfx.tmp'; scale='$scale'" "figures/$1.gp"
+  for f in png pdf; do mv "$PLOTS/$1$sfx.tmp.$f" "$PLOTS/$1$sfx.$f"; done
   echo "figures: $1 done ($(( $(date +%s) - start )) s so far)"
 }
 
@@ -129,4 +130,4 @@ done
 T1s=$(sed -n 's/^# T1_single = //p' "$work/s.tsv"); T1f=$(sed -n 's/^# T1_full = //p' "$work/s.tsv")
 printf '# block single equation EqT1: T_k = T_1 = %s (full system T_1 = %s)\nk\tT_k_over_T_1\n1\t1\n669\t1\n\n\n' "$T1s" "$T1f" >> "$work/fig-steady.tsv"
 finish fig-steady
-echo "figures: done in $(( $(date +%s) - start )) s: tables/fig*.tsv, plots/fig*.png and .pdf"
+echo "figures: done in $(( $(date +%s) - start )) s: tables/fig*$sfx.tsv, plots/fig*$sfx.png and .pdf"
