@@ -84,6 +84,10 @@ static void steady_progress(int iterations, double residual, double wall_s) {
   fprintf(stderr, "dustgas steady: Newton iteration %d, residual %.3g, %.1f s\n", iterations,
           residual, wall_s);
 }
+static void sonine_progress(int iterations, double residual, double wall_s) {
+  fprintf(stderr, "dustgas steady: Sonine Newton iteration %d, residual %.3g, %.1f s\n",
+          iterations, residual, wall_s);
+}
 
 /* steady -o: the sticking matrix and the bins, handed by the run to the command for the
  * HDF5 file (NULL: nobody asks, as for a sweep's points). */
@@ -195,6 +199,10 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
             "iterations (docs/input.md, limits)\n",
             mx.K, 8e-9 * mx.K * mx.K, 2.0 / 3 * 1e-9 * mx.K * mx.K * (double)mx.K,
             s->steady.max_iter);
+  if (sonine && mx.K >= DG_STEADY_NOTE_K)
+    fprintf(stderr, "dustgas steady: then the Sonine system of 2K = %d unknowns: a dense %.3g GB "
+            "Jacobian, about %.3g Gflop a Newton iteration (LU)\n", 2 * mx.K,
+            32e-9 * mx.K * mx.K, 16.0 / 3 * 1e-9 * mx.K * mx.K * (double)mx.K);
   if (s->output.full) {
     if (!(T = malloc(mx.K * sizeof *T))) {
       st = dg_error_set(DG_EFAIL, "out of memory");
@@ -212,7 +220,9 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
       goto done;
     }
     memcpy(y, T, mx.K * sizeof *T);
-    if ((st = dg_sonine_steady(&mx, r.epsilon, &s->steady, y, &son_it, &son_res))) goto done;
+    struct dg_steady_params sp = s->steady;
+    sp.progress = mx.K >= DG_STEADY_NOTE_K ? sonine_progress : NULL;
+    if ((st = dg_sonine_steady(&mx, r.epsilon, &sp, y, &son_it, &son_res))) goto done;
   }
   double t3 = wall();
   dg_record_text(rec, "restitution", r.name);

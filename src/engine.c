@@ -21,7 +21,8 @@ static int require_theory(const struct dg_scene *s) {
   return dg_scene_require_theory(s);
 }
 
-/* A dense K x K Jacobian (steady's full system, evolve's implicit steppers) above
+/* A dense K x K Jacobian (steady's full system, evolve's implicit steppers; 2K x 2K with
+ * theory.closure = sonine) above
  * DG_MAX_JACOBIAN_BYTES, refused naming the key that sets K (kmax or bins; with a list file
  * the solver refuses it once K is read). */
 static int jacobian_fits(const struct dg_scene *s, const char *what, const char *instead) {
@@ -29,10 +30,15 @@ static int jacobian_fits(const struct dg_scene *s, const char *what, const char 
   const char *key = d == DG_DIST_SIZE_POWER ? "mixture.bins" : "mixture.kmax";
   double K = d == DG_DIST_SIZE_POWER ? s->mixture.bins
              : d == DG_DIST_POWER || d == DG_DIST_FLAT ? s->mixture.kmax : 0;
-  if (8 * K * K <= DG_MAX_JACOBIAN_BYTES) return DG_OK;
-  return dg_scene_fail(s, key, "K = %.0f species: %s needs a %.3g GB Jacobian (limit %.3g GB); "
-                       "%s or fewer species", K, what, 8e-9 * K * K, 1e-9 * DG_MAX_JACOBIAN_BYTES,
-                       instead);
+  double n = s->theory.closure == DG_CLOSURE_SONINE ? 2 * K : K; /* T_k, and a2_k (sonine) */
+  if (8 * n * n <= DG_MAX_JACOBIAN_BYTES) return DG_OK;
+  const char *maxwell = n == K ? "" : 8 * K * K <= DG_MAX_JACOBIAN_BYTES
+                                         ? "use theory.closure = maxwell" : "use theory.closure = maxwell and ";
+  if (8 * K * K <= DG_MAX_JACOBIAN_BYTES) instead = "";
+  else if (n > K) instead += strlen("use "); /* "use an explicit stepper" -> "an explicit ..." */
+  return dg_scene_fail(s, key, "K = %.0f species: %s needs a %.0f x %.0f Jacobian, %.3g GB "
+                       "(limit %.3g GB); %s%s or fewer species", K, what, n, n, 8e-9 * n * n,
+                       1e-9 * DG_MAX_JACOBIAN_BYTES, maxwell, instead);
 }
 
 /* theory.closure = sonine: the pair moments are derived for constant eps in reduced units

@@ -13,6 +13,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "dustgas.h"
 #include "simd.h" /* DG_SIMD_FORMS: the x86-64-v4 form of the pair rows */
@@ -182,6 +183,8 @@ int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_st
     goto done;
   }
   gsl_set_error_handler_off();
+  struct timespec t_start, now;
+  clock_gettime(CLOCK_MONOTONIC, &t_start);
   for (int k = 0; k < K; k++) y[K + k] = 0;
   dg_sonine_rhs(mx, eps, y, f, J);
   rn = resid(mx, y, f, sc);
@@ -214,6 +217,10 @@ int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_st
       goto done;
     }
     memcpy(y, yn, n2 * sizeof *y);
+    if (p->progress) {
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      p->progress(it + 1, rn, now.tv_sec - t_start.tv_sec + 1e-9 * (now.tv_nsec - t_start.tv_nsec));
+    }
     if (rn > p->tol) dg_sonine_rhs(mx, eps, y, f, J);
   }
   if (rn > p->tol)

@@ -93,6 +93,13 @@ grep -q "K = 2000 species: a dense 0.032 GB Jacobian, about 5.33 Gflop a Newton 
   pass "steady at K = 2000 says its cost first" || fail "steady cost" "$(cat "$dir/err")"
 grep -q "^dustgas steady: Newton iteration 1, residual [0-9.e+-]*, [0-9.]* s$" "$dir/err" &&
   pass "steady at K = 2000 reports each Newton iteration" || fail "steady progress" "$(cat "$dir/err")"
+if [ -z "${DG_QUICK:-}" ]; then # the Sonine system: 2K x 2K, two LUs of 4000 x 4000 (3 s)
+  "$bin" steady $C mixture.kmax=2000 theory.closure=sonine output.species=1 > /dev/null 2> "$dir/err"
+  grep -q "then the Sonine system of 2K = 4000 unknowns: a dense 0.128 GB Jacobian, about 42.7 Gflop" "$dir/err" &&
+    pass "Sonine steady at K = 2000 says its cost first" || fail "Sonine steady cost" "$(cat "$dir/err")"
+  grep -q "^dustgas steady: Sonine Newton iteration 1, residual [0-9.e+-]*, [0-9.]* s$" "$dir/err" &&
+    pass "Sonine steady at K = 2000 reports each Newton iteration" || fail "Sonine steady progress" "$(cat "$dir/err")"
+fi
 
 # results that would not be finite are refused (exit 2), never printed
 expect "estimate sigma_m = 1e-300 refused" 2 "m1_kg = 0" "$bin" estimate $C disk.T_g_K=100 disk.n_g_m3=1e14 disk.sigma_m=1e-300
@@ -120,6 +127,10 @@ whereis "dsmc of one grain" "8: dsmc.N1: 1 grains" dsmc "${R}kmax = 3\n[dsmc]\nN
 whereis "steady's Jacobian at K = 30000" "6: mixture.kmax: K = 30000 species" steady "${R}kmax = 30000\n"
 whereis "evolve's implicit Jacobian" "6: mixture.kmax: K = 30000 species: msbdf" evolve \
   "${R}kmax = 30000\n[evolve]\nstepper = msbdf\n"
+whereis "the Sonine Jacobian (2K x 2K) at K = 12000" "6: mixture.kmax: K = 12000 species: the full system needs a 24000 x 24000 Jacobian, 4.61 GB (limit 4 GB); use theory.closure = maxwell or fewer" \
+  steady "${R}kmax = 12000\n[theory]\nclosure = sonine\n"
+whereis "the Sonine implicit Jacobian at K = 30000" "6: mixture.kmax: K = 30000 species: msbdf needs a 60000 x 60000 Jacobian, 28.8 GB (limit 4 GB); use theory.closure = maxwell and an explicit stepper" \
+  evolve "${R}kmax = 30000\n[theory]\nclosure = sonine\n[evolve]\nstepper = msbdf\n"
 whereis "steady without drag" "5: gas.gamma01: no steady state" steady \
   "[collisions]\nepsilon = 0.7\n[gas]\nT_g = 1\ngamma01 = 0\n[mixture]\nkmax = 3\n"
 E='[collisions]\nepsilon = 0.5\n[disk]\nT_g_K = 100\nn_g_m3 = 1e14\n'

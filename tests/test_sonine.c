@@ -6,6 +6,9 @@
  *    errors of the sample (4.5 sigma: all 144 checks pass with probability 0.999);
  *  - one species without gas: the homogeneous cooling state a2 = 16(1-e)(1-2e^2)/(81-17e+30e^2(1-e))
  *    and the cooling-rate factor 1 + 3 a2/16 (round-off);
+ *  - one species heated by white noise: a2 = 16(1-e)(1-2e^2)/(241-177e+30e^2(1-e)) through
+ *    the steady solver and the gas term (to O(T/T_g), the limit's own error);
+ *  - two identical species solve as one (round-off);
  *  - the Maxwellian part of dT_k/dt equals -sum_i Q_ki of cooling.c (round-off);
  *  - the Jacobian of dg_sonine_rhs against central differences (h^2 error ~1e-9);
  *  - the steady state solves the 2K equations and at eps = 1 is T_k = T_g, a2_k = 0. */
@@ -99,6 +102,62 @@ static void hcs(double eps) {
   CHECK_REL((P[1] + P[2]) / P[0], 3.0 / 16, 1e-14, name);
 }
 
+/* K species of one kind (mass 1.3, diameter 0.77) at densities n[], in a gas at T_g with
+ * drag gamma: the Sonine steady state (T_k, a2_k) in y[2K] from T_k = T0. */
+static int uniform_steady(int K, const double *n, double T_g, double gamma, double eps,
+                          double T0, double *y) {
+  struct dg_mixture mx;
+  dg_mixture_alloc(&mx, K);
+  for (int k = 0; k < K; k++)
+    mx.n[k] = n[k], mx.m[k] = 1.3, mx.sigma[k] = 0.77, mx.gamma[k] = gamma, y[k] = T0;
+  mx.T_g = T_g;
+  struct dg_steady_params p = {.tol = 1e-14, .max_iter = 60};
+  int it, st;
+  double res;
+  st = dg_sonine_steady(&mx, eps, &p, y, &it, &res);
+  dg_mixture_free(&mx);
+  return st;
+}
+
+/* One species heated by white noise (van Noije and Ernst's stochastic thermostat): the gas
+ * term of the Fokker-Planck bath without its drag, gamma -> 0 at gamma T_g fixed. Energy
+ * balance makes the gas term of da2/dt, 4 gamma T_g a2/T, equal to (4/3) P(a2) a2 in the
+ * pair's units, so the steady a2 solves E_0 + a2 (E_k + E_i + (4/3) P_0) + (4/3)(P_k + P_i) a2^2
+ * = 0. Dropping the a2^2 term (as the published result does) gives the known first-Sonine
+ * value for d = 3, 16(1-e)(1-2e^2)/(241 - 177e + 30e^2(1-e)): checked to round-off. The
+ * solver keeps the product (docs/theory.md): its a2 is the quadratic's root, within the drag's
+ * share of the balance: gamma = 5e-2/T_g with T_g = 1e8 (T ~ 0.2), a relative departure of
+ * order T/T_g (numerics: the limit, not round-off), taken as the tolerance 10 T/T_g. */
+static void white_noise(double eps) {
+  double n = 0.83, T_g = 1e8, y[2], P[3], E[3], dP[3], dE[3];
+  int st = uniform_steady(1, &n, T_g, 5e-2 / T_g, eps, 0.2, y);
+  dg_sonine_coefficients((1 + eps) / 2, 0.5, P, E, dP, dE);
+  double c0 = E[0], c1 = E[1] + E[2] + 4.0 / 3 * P[0], c2 = 4.0 / 3 * (P[1] + P[2]);
+  double linear = -c0 / c1, root = -2 * c0 / (c1 + copysign(sqrt(c1 * c1 - 4 * c2 * c0), c1));
+  double want = 16 * (1 - eps) * (1 - 2 * eps * eps) / (241 - 177 * eps + 30 * eps * eps * (1 - eps));
+  char name[96];
+  snprintf(name, sizeof name, "white-noise a2 at eps = %g, linear in a2: the published value", eps);
+  CHECK(fabs(linear - want) <= 1e-12 * fabs(want), name, "got %.17g want %.17g", linear, want);
+  snprintf(name, sizeof name, "white-noise a2 at eps = %g from the steady solver (T = %.3g)", eps, y[0]);
+  CHECK(!st && fabs(y[1] - root) <= 10 * y[0] / T_g * fabs(root), name,
+        "status %d, got %.12g want %.12g, rel %.3g, tol %.3g (published, linear: %.6g)", st,
+        y[1], root, fabs(y[1] / root - 1), 10 * y[0] / T_g, want);
+}
+
+/* A binary of two identical species is the one-species gas: the unlike-pair sums at mass
+ * ratio 1 and the density weights reduce to the like pair (round-off, Newton to 1e-14). */
+static void binary_identical(double eps) {
+  double n1 = 0.83, n2[2] = {0.83 / 3, 0.83 * 2 / 3}, y1[2], y2[4], worst = 0;
+  int st = uniform_steady(1, &n1, 1.1, 0.4, eps, 0.5, y1);
+  st |= uniform_steady(2, n2, 1.1, 0.4, eps, 0.5, y2);
+  for (int k = 0; k < 2; k++)
+    worst = fmax(worst, fmax(fabs(y2[k] / y1[0] - 1), fabs(y2[2 + k] - y1[1]) / fabs(y1[1])));
+  char name[96];
+  snprintf(name, sizeof name, "two identical species = one species at eps = %g", eps);
+  CHECK(!st && worst < 1e-11, name, "status %d, T %.15g a2 %.6g, max rel dev %.3g", st, y1[0],
+        y1[1], worst);
+}
+
 static void maxwell_part(void) {
   struct dg_mixture mx = mixture(5, 0.4);
   struct dg_collision_params cp = {.model = DG_EPS_CONSTANT, .epsilon = 0.63};
@@ -184,6 +243,8 @@ int main(void) {
     for (int b = 0; b < 2; b++)
       for (int c = 0; c < 2; c++) mc_pair(1, ratio[a], Tr[c], epss[b], seed++);
   hcs(0.5), hcs(0.9), hcs(0.3);
+  white_noise(0.3), white_noise(0.5), white_noise(0.9);
+  binary_identical(0.5), binary_identical(0.9);
   maxwell_part();
   jacobian();
   steady();
