@@ -8,7 +8,9 @@
  *     evaluation of dg_sys_rhs for every pair at every call, driven the same way (old_evolve
  *     below: the evolve of dustgas before the table), on the Fig. 1 scenes with K = 669 to
  *     t = 20 at rtol 1e-10 (101 samples), in one sitting, alternated: max relative deviation
- *     of T_k(t) between the two and the wall times. */
+ *     of T_k(t) between the two and the wall times;
+ *  4. the Sonine closure at K = 669: steady (Maxwell then Sonine Newton), and evolve to t = 20
+ *     against the Maxwellian evolve in one sitting (sonine() below). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -82,6 +84,48 @@ static unsigned long old_evolve(const struct dg_mixture *mx, const struct dg_res
   return n;
 }
 
+/* The Sonine closure on the Fig. 1 constant-eps mixture, K = 669: steady (the Maxwellian
+ * full solve, then the Sonine Newton solve from it), median of 7; evolve to t = 20 (rk8pd,
+ * rtol 1e-10, 101 samples), Sonine against Maxwell alternated twice in one sitting. */
+static void sonine(FILE *f) {
+  struct dg_scene s = fig1(669, DG_EPS_CONSTANT, 0);
+  struct dg_mixture mx;
+  struct dg_restitution r;
+  dg_mixture_create(&mx, &s.mixture, &s.gas);
+  dg_restitution_create(&r, &s.collisions);
+  int K = mx.K, it = 0, sit = 0, done, n = 101;
+  double *y = malloc(2 * (size_t)K * sizeof *y), times[7], res, sres, tt[101];
+  for (int rep = 0; rep < 7; rep++) {
+    double t0 = wall();
+    dg_steady_full(&mx, &r, &s.steady, y, &it, &res);
+    dg_sonine_steady(&mx, r.epsilon, &s.steady, y, &sit, &sres);
+    times[rep] = wall() - t0;
+  }
+  qsort(times, 7, sizeof *times, cmp);
+  fprintf(f, "steady-sonine\tconstant\tnewton\t%g\t%d\t%d\t0\t%.3g\t%.4f\n", s.steady.tol, K,
+          it + sit, sres, times[3]);
+  printf("steady K=%d sonine: %d + %d iterations, residual %.2g, median %.4f s\n", K, it, sit,
+         sres, times[3]);
+  for (int j = 0; j < n; j++) tt[j] = 0.2 * j;
+  double *Y = malloc((size_t)n * 2 * K * sizeof *Y);
+  unsigned long steps;
+  s.evolve.rtol = 1e-10, s.evolve.t_end = 20;
+  strcpy(s.evolve.stepper, "rk8pd");
+  for (int rep = 0; rep < 2; rep++)
+    for (int son = 0; son < 2; son++) {
+      s.evolve.sonine = son;
+      double t0 = wall();
+      int st = dg_evolve(&mx, &r, &s.evolve, n, tt, Y, &done, &steps);
+      double w = wall() - t0;
+      fprintf(f, "evolve-%s\tconstant\trk8pd\t1e-10\t%d\t0\t%lu\t%s\t%.3f\n",
+              son ? "sonine" : "maxwell", K, steps, st ? "nan" : "0", w);
+      printf("evolve K=%d %s rk8pd: %lu steps %.3f s\n", K, son ? "sonine" : "maxwell", steps, w);
+    }
+  free(y), free(Y);
+  dg_restitution_free(&r);
+  dg_mixture_free(&mx);
+}
+
 int main(int argc, char **argv) {
   const char *path = argc > 1 ? argv[1] : "bench/theory.tsv";
   struct dg_atomic out;
@@ -91,6 +135,9 @@ int main(int argc, char **argv) {
   fprintf(f, "# goals: steady K=669 under 0.05 s (constant eps), under 0.5 s (viscoelastic)\n");
   fprintf(f, "section\tmodel\tstepper\trtol\tK\titerations\tsteps\tmax_rel_error\twall_s\n");
   fprintf(f, "# evolve-old/new: max_rel_error is the new T_k(t) against the old one\n");
+  fprintf(f, "# steady-sonine: iterations of both solves; evolve-sonine/maxwell: max_rel_error "
+             "unused (0)\n");
+  fprintf(f, "# goals: Sonine steady K=669 under 1 s, Sonine evolve K=669 to t=20 under 10 s\n");
   const char *names[] = {"constant", "viscoelastic-series", "viscoelastic-exact"};
   for (int m = 0; m < 3; m++) {
     struct dg_scene s = fig1(669, m ? DG_EPS_VISCOELASTIC : DG_EPS_CONSTANT,
@@ -178,6 +225,7 @@ int main(int argc, char **argv) {
     dg_restitution_free(&r);
     dg_mixture_free(&mx);
   }
+  sonine(f);
   if (dg_atomic_commit(&out)) return fprintf(stderr, "%s\n", dg_error_message()), 1;
   printf("wrote %s\n", path);
   return 0;
