@@ -246,6 +246,10 @@ int dg_scene_set(struct dg_scene *s, const char *section_dot_key, const char *va
 /* Read `path`, apply `noverride` overrides "section.key=value", fill defaults and validate.
  * On bad input returns DG_EINPUT with a message "file:line: section.key: reason". */
 int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *const *overrides);
+/* Every key at its default, nothing read: a scene to set keys on with dg_scene_vary (the
+ * sweep's checks of a manifest's values); `path` names it in messages and anchors relative
+ * list paths. */
+int dg_scene_defaults(struct dg_scene *s, const char *path);
 /* Set keys of a loaded scene again ("section.key=value" overrides; a key set so before takes
  * the new value) and redo dg_scene_load's cross-key checks, not its resolved text: a sweep
  * checks its points against one base scene this way. */

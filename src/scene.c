@@ -675,7 +675,7 @@ static int set_overrides(struct dg_scene *s, int noverride, char *const *overrid
   return DG_OK;
 }
 
-int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *const *overrides) {
+int dg_scene_defaults(struct dg_scene *s, const char *path) {
   memset(s, 0, sizeof *s);
   char why[512];
   if (strlen(path) >= sizeof s->path)
@@ -685,8 +685,13 @@ int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *con
     if (keys[i].def && set_value(s, &keys[i], keys[i].def, why, sizeof why))
       return dg_error_set(DG_EFAIL, "internal: default of %s.%s: %s", keys[i].section,
                           keys[i].name, why);
+  return DG_OK;
+}
 
-  int st = dg_ini_parse(path, "scene", on_key, s);
+int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *const *overrides) {
+  int st = dg_scene_defaults(s, path);
+  if (st) return st;
+  st = dg_ini_parse(path, "scene", on_key, s);
   if (!st) st = set_overrides(s, noverride, overrides, 0);
   if (!st) st = check_scene(s);
   if (st) return st;

@@ -15,8 +15,10 @@
  *
  * Work folder layout (one per manifest, sweeps/work/<name>/ by default):
  *   base.ini            the keys with one value, as a scene
- *   jobs.tsv            the job table: run_id, index, batch and the value of every swept key;
- *                       written once per manifest content and never modified
+ *   jobs.tsv            the job table: run_id, index, batch and the value of every swept key,
+ *                       after a header with the manifest, its hash and its single-valued keys
+ *                       ("# base.section.key = value"); written once per manifest content and
+ *                       never modified
  *   points/<id>.tsv     one engine output per point, ending in "# point_done = <id>"; a file
  *                       without that last line (truncated, or from a killed run) is redone
  */
@@ -76,6 +78,9 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir);
 struct dg_jobs {
   char name[128], engine[16];
   char hash[17];
+  char manifest[DG_PATH_MAX]; /* the manifest's path as the sweep was given it */
+  int nbase;
+  char **base;                /* the keys with one value as written: "section.key = value" */
   char row[8];                /* none | first | last | all */
   long n;                     /* points */
   int nbatch;
@@ -101,7 +106,9 @@ int dg_sweep_point_done(const char *path, const char *run_id);
 /* Path of a point file: dir/points/<id>.tsv */
 void dg_sweep_point_path(char *buf, size_t n, const char *dir, const char *run_id);
 
-/* Gather every point of dir into one table: run_id, the swept keys, the engine's "# name =
+/* Gather every point of dir into one table: a header naming the manifest, its hash, its
+ * single-valued keys (# base.section.key = value) and the swept keys (# swept = ...; their
+ * values are the row's columns), then run_id, the swept keys, the engine's "# name =
  * value" scalars (and, with [sweep] row = first or last, the columns of that row of the
  * engine's table as first_<col> / last_<col>), point_status. With row = all, one row per row
  * of each point's table (a point without one: one row of nan), the table's columns under

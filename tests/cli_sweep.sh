@@ -117,6 +117,16 @@ st=$(col "$dir/tables/fails.tsv" point_status | tr '\n' ' ')
 if [ "$rc" -eq 0 ] && [ "$st" = "0 2 " ] && grep -q '^# failed_points = 1' "$dir/tables/fails.tsv"; then
   pass "a failing point is recorded with its status"
 else fail "a failing point is recorded" "rc=$rc status='$st'"; fi
+# the collected table names its manifest, the single-valued keys as written and the swept
+# keys; the HDF5 file the same as attributes
+t="$dir/tables/fails.tsv"
+if grep -qx "# manifest = $dir/fails.ini" "$t" && grep -qx '# base.disk.T_g_K = 287.5' "$t" &&
+   grep -qx '# base.mixture.list = no-such-file.txt' "$t" && grep -qx '# base.collisions.epsilon = 0.5' "$t" &&
+   grep -qx '# swept = mixture.distribution' "$t" &&
+   h5dump -a base_scene "$dir/tables/fails.h5" 2>/dev/null | grep -q 'disk.sigma_m = 2.385e-7' &&
+   h5dump -a manifest "$dir/tables/fails.h5" 2>/dev/null | grep -q "fails.ini"; then
+  pass "a collected table records its manifest, base keys and swept keys"
+else fail "a collected table records its provenance" "$(grep '^#' "$t" | head -20)"; fi
 grep -q "^# point_message = .*no-such-file.txt" "$dir"/work/fails/points/*.tsv &&
   pass "the failing point keeps the engine's message" || fail "the failing point keeps its message" "none"
 run "$dir/fails.ini"; rc=$?

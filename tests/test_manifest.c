@@ -1,6 +1,7 @@
-/* test_manifest.c: sweep manifests (sweep.c): expansion counts and values, run ids (checked
- * against a hash computed here), the job table, point-file completeness, collection, and every
- * manifest rejection rule once, each with the file:line: key it must name. */
+/* test_manifest.c: sweep manifests (sweep_manifest.c, sweep_jobs.c, sweep_collect.c):
+ * expansion counts and values, run ids (checked against a hash computed here), the job table,
+ * point-file completeness, collection, and every manifest rejection rule once, each with the
+ * file:line: key it must name. */
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>

@@ -1,6 +1,7 @@
-/* fuzz_manifest.c: libFuzzer harness of the sweep manifest loader and validator (sweep.c,
- * lex.c). The input is the manifest; a loaded one with at most 200 points is validated (every
- * value and every point through the scene loader) and its run ids computed. */
+/* fuzz_manifest.c: libFuzzer harness of the sweep manifest loader and validator
+ * (sweep_manifest.c, lex.c). The input is the manifest; a loaded one with at most 200 points
+ * is validated (every value and every point through the scene loader) and its run ids
+ * computed. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
