@@ -27,14 +27,21 @@ static int mkdir_p(const char *dir) {
   return mkdir(tmp, 0777) && errno != EEXIST ? -1 : 0;
 }
 
-/* The manifest hash recorded in an existing jobs.tsv, or "" */
-static void jobs_hash(const char *path, char hash[17]) {
-  hash[0] = 0;
+/* The layout of jobs.tsv: raised when its header changes, so that an older job table is
+ * written again (its run ids, and so the finished points, stay). */
+#define JOBS_LAYOUT 2
+
+/* The manifest hash recorded in an existing jobs.tsv, or ""; *layout its layout (1 when the
+ * file names none) */
+static void jobs_hash(const char *path, char hash[17], int *layout) {
+  hash[0] = 0, *layout = 1;
   FILE *f = fopen(path, "r");
   if (!f) return;
   char line[512];
   while (fgets(line, sizeof line, f) && line[0] == '#')
-    if (sscanf(line, "# manifest_hash = %16s", hash) == 1) break;
+    if (sscanf(line, "# jobs_layout = %d", layout) != 1 &&
+        sscanf(line, "# manifest_hash = %16s", hash) == 1)
+      break;
   fclose(f);
 }
 
@@ -83,9 +90,13 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
   if (dg_atomic_commit(&a)) return DG_EFAIL;
 
   snprintf(path, sizeof path, "%s/jobs.tsv", dir);
-  jobs_hash(path, have);
-  if (!strcmp(have, hash)) return DG_OK; /* the job table is immutable */
-  if (have[0])
+  int layout;
+  jobs_hash(path, have, &layout);
+  if (!strcmp(have, hash) && layout == JOBS_LAYOUT) return DG_OK; /* the job table is immutable */
+  if (!strcmp(have, hash))
+    fprintf(stderr, "dustgas sweep: %s: a job table of an older layout: written again (the "
+            "run ids and finished points stay)\n", path);
+  else if (have[0])
     fprintf(stderr, "dustgas sweep: %s changed: new job table %s (finished points with the "
             "same run id are kept)\n", m->path, path);
   if (dg_atomic_open(&a, path)) return DG_EFAIL;
@@ -93,6 +104,7 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
   long nbatch = (m->npoints + m->batch - 1) / m->batch;
   dg_tsv_scalar_str(f, "program", "dustgas");
   dg_tsv_scalar_str(f, "version", dg_version);
+  fprintf(f, "# jobs_layout = %d\n", JOBS_LAYOUT);
   dg_tsv_scalar_str(f, "manifest", m->path);
   dg_tsv_scalar_str(f, "manifest_hash", hash);
   dg_tsv_scalar_str(f, "name", m->name);
