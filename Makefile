@@ -112,8 +112,10 @@ sweep: deps
 	@$(MAKE) -s bin/dustgas
 	@sweeps/run.sh
 
-# The paper's figures (figures/figures.sh; SCALE=paper for N1 = 3e8) and the error/stability
-# report (report/report.sh; QUICK=1 for the reduced form): docs/figures.md, report/REPORT.md.
+# The paper's figures (figures/figures.sh; SCALE=paper for N1 = 3e8; each run first names the
+# committed outputs that are stale, SCALE=check only that, exit 1 when a default-scale one is)
+# and the error/stability report (report/report.sh; QUICK=1 for the reduced form):
+# docs/figures.md, report/REPORT.md.
 SCALE ?= default
 .PHONY: figures report
 figures: deps

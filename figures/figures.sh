@@ -1,10 +1,13 @@
 #!/bin/sh
-# figures/figures.sh [default|paper]: the paper's Figs. 1a, 1b, 2 and the steady T_k/T_1
+# figures/figures.sh [default|paper|check]: the paper's Figs. 1a, 1b, 2 and the steady T_k/T_1
 # against k, DSMC and theory on the same axes, from scenes/fig1a.ini, fig1b.ini, fig2.ini.
 # Data: tables/fig*.tsv (blocks separated by two blank lines, one per curve set, each headed
 # by a "# block" line; gnuplot's `index`); plots: plots/fig*.png and .pdf (figures/fig*.gp).
 # SCALE=paper runs the DSMC at the paper's N1 = 3e8 (kmax = 669 for Fig. 1; Fig. 2 with
 # 1.5e7 grains per species) and names its outputs fig*-paper.tsv, .png, .pdf.
+# Every table records in its "# inputs = " line the md5 of what it and its plots are made
+# from (inputs(), below); `check` (run first by every run too) names each table whose line is
+# not the current one, and exits 1 when a default-scale table is stale or missing.
 # Environment: DG_BIN (default bin/dustgas), DG_TABLES (tables), DG_PLOTS (plots), DG_CACHE
 # (figures/cache). Each parameter set's blocks are kept in DG_CACHE under a key of the
 # program's source checksum, this script, the scene file and the overrides, with a checksum:
@@ -18,15 +21,50 @@ TABLES=${DG_TABLES:-tables}
 PLOTS=${DG_PLOTS:-plots}
 CACHE=${DG_CACHE:-figures/cache}
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
-mkdir -p "$TABLES" "$PLOTS" "$CACHE"
 case $scale in
   default) big1=""; big2=""; sfx="" ;;
   paper) big1="dsmc.N1=3e8 mixture.kmax=669 dsmc.max_updates=1e12"
          big2="dsmc.N1=1.5e7 dsmc.max_updates=1e12"; sfx=-paper ;;
-  *) echo "figures: SCALE must be default or paper, not '$scale'" >&2; exit 2 ;;
+  check) ;;
+  *) echo "figures: SCALE must be default, paper or check, not '$scale'" >&2; exit 2 ;;
 esac
 start=$(date +%s)
-sources="$("$bin" --version | sed -n 's/.* sources //p') $(md5sum < figures/figures.sh)"
+srcsum=$("$bin" --version | sed -n 's/.* sources //p')
+sources="$srcsum $(md5sum < figures/figures.sh)"
+
+# inputs NAME SCALE: the md5 of what figure NAME's table and plots at SCALE are made from: the
+# program's sources checksum, this script, the figure's gnuplot files (NAME.gp and what it
+# loads) and its scene
+inputs() {
+  sc=scenes/$1.ini; [ "$1" = fig-steady ] && sc=scenes/fig1a.ini
+  gp="figures/$1.gp $(sed -n 's/^load "\(.*\)"$/\1/p' "figures/$1.gp")"
+  { printf '%s %s\n' "$srcsum" "$2"; cat figures/figures.sh $gp "$sc"; } | md5sum | cut -c1-32
+  echo "$gp $sc" | tr -s ' ' > "$work/inputs-files"
+}
+# check: says which committed outputs are not what the current code writes (false when a
+# default-scale one is stale or missing; paper-scale tables, hours to make, are only named)
+check() {
+  st=0; n=0
+  for f in fig1a fig1b fig2 fig-steady; do
+    for s in default paper; do
+      x=; [ $s = paper ] && x=-paper
+      t=$TABLES/$f$x.tsv; p="$PLOTS/$f$x.png, .pdf"
+      if [ ! -f "$t" ]; then [ $s = default ] && { echo "figures: missing: $t"; st=1; }; continue; fi
+      [ "$(sed -n 's/^# inputs = \([0-9a-f]*\).*/\1/p' "$t")" = "$(inputs $f $s)" ] &&
+        [ -f "$PLOTS/$f$x.png" ] && [ -f "$PLOTS/$f$x.pdf" ] && { n=$((n + 1)); continue; }
+      made=$(sed -n '1s/^# \(.*\) figure .*/\1/p' "$t")
+      why="its sources checksum ${made##* } is not the current $srcsum"
+      [ "${made##* }" = "$srcsum" ] && why="figures/figures.sh or $(sed 's/ /, /g' "$work/inputs-files") changed since"
+      if [ $s = default ]; then st=1; echo "figures: stale: $t and $p (made by $made: $why)"
+      else echo "figures: paper scale, not current: $t and $p (made by $made; make figures SCALE=paper renews them, about 4 h)"; fi
+    done
+  done
+  [ $st = 0 ] && echo "figures: current: $n table(s) with their plots are what the current code writes"
+  return $st
+}
+if [ "$scale" = check ]; then check; exit; fi
+check >&2 || echo "figures: (the default-scale outputs above are written again now)" >&2
+mkdir -p "$TABLES" "$PLOTS" "$CACHE"
 
 # A cache entry: KEY.blk (the blocks), KEY.wall (the wall line) and, written last, KEY.sum
 # (the md5 of both): an entry is used only when complete and unchanged, else run again.
@@ -55,7 +93,9 @@ dataset() { h5dump -y -w 0 -d "$2" -o "$work/ds.txt" "$1" >/dev/null && tr -d ',
 
 # curves OUT SCENE LABEL overrides...: append a DSMC block, an evolve block and the analytic
 # T_1 (Eq. Tempconst for constant eps, EqT1 for viscoelastic) for one parameter set; $big (the
-# SCALE=paper overrides) applies to all, so the theory has the DSMC's K. With son = 1 (Fig. 2)
+# SCALE=paper overrides) applies to all, so the theory has the DSMC's K. With son = 0 (Figs.
+# 1a, 1b) also an average block: per species of the DSMC's table its time average T_k over
+# t > transient, T_k_err, rel_err = T_k_err/T_k and err_flag. With son = 1 (Fig. 2)
 # also the Sonine closure's evolve block (theory.closure = sonine: t, T_k, a2_k) and a
 # deviation block: per species of the DSMC's table its T_k and T_k_err (the average over
 # t > transient) and the averages of both evolve runs over the same sample times.
@@ -83,6 +123,13 @@ curves() {
   T1=$(sed -n 's/^# T1_single = //p' "$work/s.tsv")
   tend=$(sed -n 's/^# t_stop = //p' "$work/e.tsv")
   printf '# block analytic %s: T_1 = B T_g\nt\tT_1\n0\t%s\n%s\t%s\n\n\n' "$label" "$T1" "$tend" "$T1" >> "$work/c.blk"
+  if [ "$son" = 0 ]; then # Fig. 2 has these numbers in its deviation block
+    printf '# block average %s: the DSMC time average over t > %s and its error (rel_err = T_k_err/T_k)\n' \
+      "$label" "$(sed -n 's/^# transient = //p' "$work/d.tsv")" >> "$work/c.blk"
+    awk -F'\t' '/^#/ { next } $1 == "k" { for (i = 1; i <= NF; i++) c[$i] = i; print "k\tN_k\tT_k_dsmc\tT_k_err\trel_err\terr_flag"; next }
+      { printf "%s\t%s\t%s\t%s\t%.3g\t%s\n", $1, $c["N_k"], $c["T_k"], $c["T_k_err"], $c["T_k_err"] / $c["T_k"], $c["err_flag"] }
+      END { printf "\n\n" }' "$work/d.tsv" >> "$work/c.blk"
+  fi
   if [ "$son" = 1 ]; then
     "$bin" evolve "$scene" "$@" $big theory.closure=sonine > "$work/es.tsv"
     {
@@ -110,6 +157,8 @@ curves() {
 begin() { : > "$work/$1.tsv"; : > "$work/walls"; }
 finish() {
   { printf '# %s figure %s (figures/figures.sh %s)\n' "$("$bin" --version 2>/dev/null | head -1)" "$1" "$scale"
+    h=$(inputs "$1" "$scale"); printf '# inputs = %s (md5 of sources %s, figures/figures.sh, %s, scale %s)\n' \
+      "$h" "$srcsum" "$(sed 's/ /, /g' "$work/inputs-files")" "$scale"
     cat "$work/walls"; cat "$work/$1.tsv"; } > "$TABLES/$1$sfx.tsv.tmp"
   mv "$TABLES/$1$sfx.tsv.tmp" "$TABLES/$1$sfx.tsv"
   gnuplot -e "data='$TABLES/$1$sfx.tsv'; out='$PLOTS/$1$sfx.tmp'; scale='$scale'" "figures/$1.gp"

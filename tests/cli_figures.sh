@@ -1,10 +1,15 @@
 #!/bin/sh
 # cli_figures.sh: figures/figures.sh (`make figures`) at a reduced DSMC size, into a temporary
 # folder: every table has its blocks in the documented order (docs/figures.md), Fig. 2's
-# deviation blocks hold finite relative deviations, and every plot is written; a second run keeps all ten parameter sets from its cache and writes the same
-# tables; with one cache entry removed and one truncated, only those parameter sets run again
-# and the tables are the same but for their wall times (the DSMC is seeded). DG_BIN is the binary under test;
-# DG_QUICK=1 (sanitizer build) runs nothing here (the script runs the optimised build).
+# deviation blocks hold finite relative deviations, Figs. 1(a), 1(b)'s average blocks the
+# DSMC's own T_k and T_k_err, and every plot is written; a second run keeps all ten parameter
+# sets from its cache and writes the same tables; with one cache entry removed and one
+# truncated, only those parameter sets run again and the tables are the same but for their
+# wall times (the DSMC is seeded). `figures.sh check` passes on fresh tables, names a table
+# whose inputs line is not the current one, and passes on the committed default-scale tables
+# (it fails once src/, the Makefile, figures/ or a figure's scene changes until `make figures`
+# is run). DG_BIN is the binary under test; DG_QUICK=1 (sanitizer build) runs nothing here
+# (the script runs the optimised build).
 [ -n "${DG_QUICK:-}" ] && exit 0
 bin=${DG_BIN:-bin/dustgas}
 bin=$(cd "$(dirname "$bin")" && pwd)/$(basename "$bin")
@@ -29,7 +34,7 @@ blocks() { grep '^# block' "$1" | cut -d' ' -f3 | tr '\n' ' '; }
 run "$dir/a"; rc=$?
 bad=""
 for f in fig1a fig1b fig2; do
-  want="dsmc evolve analytic dsmc evolve analytic dsmc evolve analytic "
+  want="dsmc evolve analytic average dsmc evolve analytic average dsmc evolve analytic average "
   [ $f = fig2 ] && want="dsmc evolve analytic sonine deviation dsmc evolve analytic sonine deviation dsmc evolve analytic sonine deviation "
   [ "$(blocks "$dir/a/tables/$f.tsv")" = "$want" ] || bad="$bad $f:[$(blocks "$dir/a/tables/$f.tsv")]"
   [ "$(grep -c '^# wall_s' "$dir/a/tables/$f.tsv")" -eq 3 ] || bad="$bad $f:wall"
@@ -39,6 +44,16 @@ done
 dev=$(awk -F'\t' '/^# block deviation/ { b = 1; next } /^$/ { b = 0 } b && $1 != "k" { n++; for (i = 6; i <= 8; i++) if (!($i + 0 == $i && $i > -0.2 && $i < 0.2)) bad++ }
   END { printf "%d %d", n, bad }' "$dir/a/tables/fig2.tsv")
 [ "$dev" = "15 0" ] || bad="$bad fig2:deviation[$dev]"
+# Figs. 1(a), 1(b)'s average blocks: a row per species of the DSMC's table (at this reduced
+# N1 = 2e4, k = 50 has no grains) with its T_k and T_k_err (the same run, printed again here)
+# and rel_err their ratio to its 3 printed digits (rounding: at most half a unit of the third
+# digit, 5e-3 relative)
+"$dir/bin" dsmc scenes/fig1a.ini collisions.epsilon=0.9 gas.T_g=2 > "$dir/d.tsv" 2> /dev/null
+avg=$(awk -F'\t' 'FNR == 1 { f++ } f == 1 && /^# block average eps=0.9/ { b = 1; next } f == 1 && /^$/ { b = 0 }
+  f == 1 && b && $1 != "k" { n++; T[$1] = $3; E[$1] = $4; r = $4 / $3; if ($5 + 0 == 0 || (r - $5) / $5 > 5e-3 || ($5 - r) / $5 > 5e-3) bad++ }
+  f == 2 && /^[0-9]/ { m++; if (T[$1] != $3 || E[$1] != $4) bad++ }
+  END { printf "%d %d", n == m && n > 0, bad }' "$dir/a/tables/fig1a.tsv" "$dir/d.tsv")
+[ "$avg" = "1 0" ] || bad="$bad fig1a:average[$avg]"
 [ "$(blocks "$dir/a/tables/fig-steady.tsv")" = "dsmc theory theory single sonine sonine deviation " ] ||
   bad="$bad fig-steady:[$(blocks "$dir/a/tables/fig-steady.tsv")]"
 for f in fig1a fig1b fig2 fig-steady; do
@@ -74,6 +89,20 @@ if [ "$rc" -eq 0 ] && [ "$same" -eq 1 ] && [ "$kept" -eq 8 ] &&
   pass "a removed and a truncated cache entry: only those two parameter sets run again, same blocks"
 else fail "partial rerun" "rc=$rc same=$same kept=$kept ran='$ran'"; fi
 
+# the staleness check: fresh tables pass; one whose inputs line is not the current one (as
+# after a change of the sources or of figures/) is named and fails the check
+check() { DG_BIN="$bin" DG_TABLES="$1/tables" DG_PLOTS="$1/plots" sh figures/figures.sh check > "$1/check" 2>&1; }
+check "$dir/a"; rc=$?
+sed 's/^# inputs = [0-9a-f]*/# inputs = 0123/' "$dir/a/tables/fig2.tsv" > "$dir/c/tables/fig2.tsv"
+check "$dir/c"; rc2=$?
+if [ "$rc" -eq 0 ] && grep -q "current: 4 table" "$dir/a/check" && [ "$rc2" -eq 1 ] &&
+   [ "$(grep -c 'stale' "$dir/c/check")" -eq 1 ] && grep -q "stale: $dir/c/tables/fig2.tsv" "$dir/c/check"; then
+  pass "figures.sh check: fresh tables current, a changed inputs line named stale (exit 1)"
+else fail "figures.sh check" "rc=$rc rc2=$rc2 $(cat "$dir/a/check" "$dir/c/check")"; fi
+DG_BIN="$bin" sh figures/figures.sh check > "$dir/committed" 2>&1; rc=$?
+if [ "$rc" -eq 0 ]; then pass "the committed default-scale figure tables and plots are what the current code writes"
+else fail "committed figures stale (run make figures)" "$(grep -v 'paper scale' "$dir/committed")"; fi
+
 DG_TABLES="$dir/t" DG_PLOTS="$dir/p" DG_CACHE="$dir/k" sh figures/figures.sh huge > /dev/null 2> "$dir/err"; rc=$?
-if [ "$rc" -eq 2 ] && grep -q "SCALE must be default or paper" "$dir/err"; then pass "an unknown SCALE: exit 2, named"
+if [ "$rc" -eq 2 ] && grep -q "SCALE must be default, paper or check" "$dir/err"; then pass "an unknown SCALE: exit 2, named"
 else fail "unknown SCALE" "rc=$rc $(cat "$dir/err")"; fi
