@@ -52,7 +52,7 @@ dev=$(awk -F'\t' '/^# block deviation/ { b = 1; next } /^$/ { b = 0 } b && $1 !=
 avg=$(awk -F'\t' 'FNR == 1 { f++ } f == 1 && /^# block average eps=0.9/ { b = 1; next } f == 1 && /^$/ { b = 0 }
   f == 1 && b && $1 != "k" { n++; T[$1] = $3; E[$1] = $4; r = $4 / $3; if ($5 + 0 == 0 || (r - $5) / $5 > 5e-3 || ($5 - r) / $5 > 5e-3) bad++ }
   f == 2 && /^[0-9]/ { m++; if (T[$1] != $3 || E[$1] != $4) bad++ }
-  END { printf "%d %d", n == m && n > 0, bad }' "$dir/a/tables/fig1a.tsv" "$dir/d.tsv")
+  END { printf "%d %d", (n == m && n > 0), bad }' "$dir/a/tables/fig1a.tsv" "$dir/d.tsv")
 [ "$avg" = "1 0" ] || bad="$bad fig1a:average[$avg]"
 [ "$(blocks "$dir/a/tables/fig-steady.tsv")" = "dsmc theory theory single sonine sonine deviation " ] ||
   bad="$bad fig-steady:[$(blocks "$dir/a/tables/fig-steady.tsv")]"
