@@ -8,22 +8,14 @@
  * and the critical diameter sigma_c at which T_1(sigma) = W_ad(sigma).
  *
  * Everything is SI with temperatures as energies k_B T [J] inside; constants come from
- * constants.h (exact SI k_B, N_A; CODATA 2018). The library's cooling rates and steady
- * solvers are unit-agnostic: the estimator calls them on a struct dg_mixture in reduced units
- * (m_1, sigma_1, k_B T_g).
+ * constants.h (exact SI k_B, N_A; CODATA 2018), the SI physics from si.h. The library's
+ * cooling rates and steady solvers are unit-agnostic: the estimator calls them on the
+ * k-mers of each diameter in their reduced units (m_1, sigma_1, k_B T_g), built by the disk
+ * code (dg_disk_kmers, dg_disk_reduce in disk.h).
  */
 #ifndef DG_ASTRO_H
 #define DG_ASTRO_H
 #include "dustgas.h"
-
-enum dg_drag { DG_DRAG_PAPER, DG_DRAG_EPSTEIN_SPECULAR, DG_DRAG_EPSTEIN_DIFFUSE };
-enum dg_dust_to_gas_by { DG_D2G_NUMBER, DG_D2G_MASS };
-enum dg_disk_model { DG_DISK_FIXED, DG_DISK_MMSN };
-
-#define DG_ASTRO_Q0 0.09          /* pure number of Eq. Wad */
-#define DG_ASTRO_MMSN_T1AU 280.0  /* MMSN midplane temperature at 1 AU [K] */
-#define DG_ASTRO_MMSN_SIGMA1AU 1.7e4 /* MMSN gas surface density at 1 AU [kg m^-2] (1700 g cm^-2) */
-#define DG_ASTRO_YEAR (365.25 * 86400.0) /* Julian year [s] */
 
 /* Everything one estimate computes. Units in the names; "J" temperatures are k_B T. */
 struct dg_astro_result {
@@ -65,7 +57,7 @@ struct dg_astro_result {
                                the preset) of the band's ends */
   double s_thermal;         /* viscoelastic: s of Eq. epsx at the monomers' thermal normal
                                speed (NaN for a constant eps) */
-  double s_valid;           /* the restitution model holds for s <= s_valid (astro.c) */
+  double s_valid;           /* the restitution model holds for s <= s_valid */
   double H_m, r_AU;         /* MMSN: scale height and radius (NaN for a fixed disk) */
 };
 
@@ -77,23 +69,5 @@ int dg_astro_require(const struct dg_scene *s);
 /* The whole estimate for a loaded scene. DG_EINPUT with a message for inconsistent input
  * (e.g. a viscoelastic scene with material.A_s unset), DG_EFAIL when a solver fails. */
 int dg_astro_estimate(const struct dg_scene *s, struct dg_astro_result *r);
-
-/* Eq. Wad: W_ad = q0 (pi^5 chi^5 R_eff^4 D^2)^(1/3), R_eff = R_a R_b/(R_a + R_b) with radii
- * R = diameter/2, D = (3/2)(1 - nu^2)/Y. Diameters in m, chi in J/m^2, Y in Pa; returns J. */
-double dg_astro_wad(double chi, double Y, double nu, double sigma_a, double sigma_b);
-
-/* gamma_01 [kg^-1/2 m^-1] of a grain of diameter sigma and mass m in a gas of number density
- * n_g and molecule mass m_g, for drag law `drag` (docs/corrections.md §9): paper (4/3) n_g sigma^2
- * sqrt(2 pi m_g)/m, Epstein specular half of it, Epstein diffuse (1 + pi/8)/2 of it. */
-double dg_astro_gamma0(int drag, double n_g, double m_g, double sigma, double m);
-
-
-/* The gas molecule mass [kg]: disk.mu m_p for the MMSN (the mu of its n_mid and c_s),
- * disk.m_g_g_mol / N_A for a fixed disk. */
-double dg_astro_gas_molecule_kg(const struct dg_disk_params *d);
-
-/* The MMSN midplane at r [AU] (T = 280 K r^-1/2, Sigma_g = 1700 g cm^-2 r^-3/2,
- * H = c_s/Omega_K, c_s = sqrt(k_B T/(mu m_p)), n = Sigma_g/(sqrt(2 pi) H mu m_p)). */
-void dg_astro_mmsn(double r_AU, double mu, double *T_K, double *n_m3, double *H_m);
 
 #endif

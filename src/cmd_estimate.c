@@ -15,6 +15,7 @@
 
 #include "astro.h"
 #include "disk.h"
+#include "si.h"
 #include "sticking.h"
 #include "commands.h"
 #include "engine.h"
@@ -69,7 +70,7 @@ static void put_scalars(struct dg_record *rec, const struct dg_scene *s,
       {"f_stick", r->f_stick},
       {"tau_s", r->tau_s},
       {"tau_h", r->tau_s / DG_HOUR},
-      {"tau_yr", r->tau_s / DG_ASTRO_YEAR},
+      {"tau_yr", r->tau_s / DG_YEAR},
       {"sigma_c_min_m", s->disk.sigma_c_min_m},
       {"sigma_c_max_m", s->disk.sigma_c_max_m},
       {"sigma_c_m", r->sigma_c_m},
@@ -131,10 +132,10 @@ int dg_engine_estimate(const struct dg_scene *s, struct dg_record *rec) {
     int extra = k == K + 1;
     if (extra ? !(s->disk.pair_sigma2_m > 0) : !dg_scene_species_selected(s, k)) continue;
     double sa = s->disk.sigma_m, sb = extra ? s->disk.pair_sigma2_m : sa * cbrt(k);
-    double R = 0.25 * sa * sb / (0.5 * (sa + sb));
     double W = dg_stick_threshold(&s->material, sa, sb);
-    dg_record_row(rec, (double[]){1, extra ? NAN : k, sa, sb, R, W, W / r.T1_J, r.T1_J > W,
-                                  -expm1(-W / r.T1_J)});
+    dg_record_row(rec, (double[]){1, extra ? NAN : k, sa, sb, dg_si_pair_radius(sa, sb), W,
+                                  W / r.T1_J, dg_stick_bounces(W, r.T1_J),
+                                  dg_stick_fraction(W, r.T1_J)});
   }
   return DG_OK;
 }

@@ -66,7 +66,7 @@ static void theory_free(struct theory *t) {
 static void warn_validity(struct dg_record *rec, const struct dg_mixture *mx,
                           const struct dg_restitution *r, double T1) {
   if (!r->varies || !isfinite(r->s_valid)) return;
-  double sth = sqrt(r->akappa) * pow(4 * T1 / mx->m[0], 0.05);
+  double sth = dg_restitution_s_thermal(r, T1, mx->m[0]);
   dg_record_num(rec, "s_thermal", sth);
   if (sth <= r->s_valid) return;
   dg_record_num(rec, "warning_series_range", 1);
@@ -358,7 +358,7 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
   double t1 = wall();
   if (progress_shown) fprintf(stderr, "\n");
   if (st && r.varies && isfinite(r.s_valid)) { /* the likeliest cause: the series' range */
-    double sth = sqrt(r.akappa) * pow(4 * fmax(ep.T0, mx.T_g) / mx.m[0], 0.05);
+    double sth = dg_restitution_s_thermal(&r, fmax(ep.T0, mx.T_g), mx.m[0]);
     if (sth > r.s_valid) {
       char why[1024];
       snprintf(why, sizeof why, "%s", dg_error_message());

@@ -14,4 +14,5 @@
 #define DG_AU 1.495978707e11         /* astronomical unit [m], exact (IAU 2012) */
 #define DG_GM_SUN 1.3271244e20       /* nominal solar mass parameter [m^3 s^-2] (IAU 2015) */
 #define DG_HOUR 3600.0               /* [s] */
+#define DG_YEAR (365.25 * 86400.0)   /* Julian year [s] */
 #endif

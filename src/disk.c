@@ -7,8 +7,8 @@
 
 #include "constants.h"
 
-#include "astro.h"
 #include "engine.h"
+#include "si.h"
 #include "sticking.h"
 
 int dg_disk_mode(const struct dg_scene *s) {
@@ -72,30 +72,62 @@ static int bins_alloc(struct dg_disk *d, int K) {
 }
 
 static double grain_mass(const struct dg_scene *s, double sigma) {
-  return M_PI * sigma * sigma * sigma * s->material.rho_kg_m3 / 6.0;
+  return dg_si_grain_mass(s->material.rho_kg_m3, sigma);
 }
 
-/* k-mers of disk.sigma_m as `estimate` takes them: sigma_k = sigma_1 k^(1/3), m_k = k m_1,
- * n_k = n_1 w_k (w_k of the power, flat or list law), n_1 from the dust-to-gas ratio. */
-static int kmer_bins(struct dg_disk *d, const struct dg_scene *s) {
-  int K;
-  double *w, sum_wk;
-  int st = dg_kmer_weights(s, &K, &w, &sum_wk);
-  if (st) return st;
-  if ((st = bins_alloc(d, K))) { free(w); return st; }
-  double sigma = s->disk.sigma_m, m1 = grain_mass(s, sigma), n1;
-  if (s->disk.dust_to_gas_by == DG_D2G_MASS)
-    n1 = s->disk.dust_to_gas * d->n_g_m3 * d->m_g_kg / (m1 * sum_wk);
-  else
-    n1 = s->disk.dust_to_gas * d->n_g_m3;
-  for (int j = 0; j < K; j++) {
+int dg_kmer_weights(const struct dg_scene *s, int *K, double **w, double *sum_wk) {
+  const struct dg_mixture_params *mp = &s->mixture;
+  *w = NULL;
+  if (mp->distribution == DG_DIST_LIST) {
+    struct dg_mixture mx; /* only the densities are used: any gas will do */
+    int st = dg_mixture_create(&mx, mp, &(const struct dg_gas_params){.T_g = 1.0});
+    if (st) return st;
+    if (!(mx.n[0] > 0)) {
+      dg_mixture_free(&mx);
+      return dg_error_set(DG_EINPUT, "%s: mixture.list: needs n_1 > 0 (k = 1 row)", s->path);
+    }
+    *K = mx.K;
+    if (!(*w = malloc((size_t)*K * sizeof **w))) {
+      dg_mixture_free(&mx);
+      return dg_error_set(DG_EFAIL, "out of memory");
+    }
+    for (int j = 0; j < *K; j++) (*w)[j] = mx.n[j] / mx.n[0];
+    dg_mixture_free(&mx);
+  } else {
+    *K = mp->kmax > 0 ? mp->kmax : 1; /* not given: grains of one size, as Sec. IV */
+    if (!(*w = malloc((size_t)*K * sizeof **w))) return dg_error_set(DG_EFAIL, "out of memory");
+    for (int j = 0; j < *K; j++)
+      (*w)[j] = mp->distribution == DG_DIST_FLAT ? 1.0 : pow(j + 1.0, -mp->theta);
+  }
+  *sum_wk = 0;
+  for (int j = 0; j < *K; j++) *sum_wk += (*w)[j] * (j + 1.0);
+  return DG_OK;
+}
+
+/* k-mers of monomer diameter sigma and material mt: sigma_k = sigma_1 k^(1/3), m_k = k m_1,
+ * n_k = n_1 w_k, n_1 from the dust-to-gas ratio (the gas of d already set). */
+static void kmer_fill(struct dg_disk *d, const struct dg_scene *s,
+                      const struct dg_material_params *mt, double sigma, const double *w,
+                      double sum_wk) {
+  double m1 = dg_si_grain_mass(mt->rho_kg_m3, sigma);
+  double n1 = dg_si_kmer_n1(&s->disk, d->n_g_m3, d->m_g_kg, m1, sum_wk);
+  for (int j = 0; j < d->K; j++) {
     double k = j + 1.0;
     d->sigma_m[j] = sigma * cbrt(k);
     d->m_kg[j] = k * m1;
     d->n_m3[j] = n1 * w[j];
   }
+}
+
+/* k-mers of disk.sigma_m as `estimate` takes them (w_k of the power, flat or list law). */
+static int kmer_bins(struct dg_disk *d, const struct dg_scene *s) {
+  int K;
+  double *w, sum_wk;
+  int st = dg_kmer_weights(s, &K, &w, &sum_wk);
+  if (st) return st;
+  if (!(st = bins_alloc(d, K))) kmer_fill(d, s, &s->material, s->disk.sigma_m, w, sum_wk);
   free(w);
-  return DG_OK;
+  return st;
 }
 
 /* int over one bin [e, e r] of sigma^(a-1) d sigma, divided by e^a: (r^a - 1)/a, or ln r. */
@@ -107,7 +139,7 @@ static double bin_moment(double a, double lnr) {
  * sigma_max]. A bin's grains get its mean mass M_j/N_j (mass over number in the bin), so that
  * the bin keeps both its number and its mass density, and sigma_j is the diameter of that
  * mass. N_j ~ e_j^(1-q) I(1-q), M_j ~ (pi rho/6) e_j^(4-q) I(4-q). Relative abundances;
- * normalise() scales them. */
+ * dg_si_normalise scales them. */
 static int power_bins(struct dg_disk *d, const struct dg_scene *s) {
   const struct dg_mixture_params *p = &s->mixture;
   int st = bins_alloc(d, p->bins);
@@ -207,16 +239,6 @@ static int list_bins(struct dg_disk *d, const struct dg_scene *s) {
   return st;
 }
 
-/* Scale relative abundances to the dust-to-gas ratio: by number sum_k n_k = r n_g, by mass
- * sum_k n_k m_k = r n_g m_g. */
-static void normalise(struct dg_disk *d, const struct dg_scene *s) {
-  double sum = 0;
-  int mass = s->disk.dust_to_gas_by == DG_D2G_MASS;
-  for (int j = 0; j < d->K; j++) sum += d->n_m3[j] * (mass ? d->m_kg[j] : 1);
-  double f = s->disk.dust_to_gas * d->n_g_m3 * (mass ? d->m_g_kg : 1) / sum;
-  for (int j = 0; j < d->K; j++) d->n_m3[j] *= f;
-}
-
 /* How the scene gave its sizes, NULL for diameters (dg_disk_record_sizes). */
 static const char *sizes_given_as(const struct dg_scene *s) {
   int dist = s->mixture.distribution, u = s->mixture.list_size;
@@ -227,19 +249,29 @@ static const char *sizes_given_as(const struct dg_scene *s) {
   return NULL;
 }
 
+/* The gas of [disk] (fixed or the MMSN). */
+static void disk_gas(struct dg_disk *d, const struct dg_scene *s) {
+  d->r_AU = s->disk.model == DG_DISK_MMSN ? s->disk.r_AU : NAN;
+  dg_si_gas(&s->disk, &d->T_g_K, &d->n_g_m3, &d->m_g_kg, &d->H_m);
+}
+
+/* The dust-to-gas ratios of the bins and the reduced units: the first bin's mass and
+ * diameter, k_B T_g, t_u = sigma_1 sqrt(m_1/(k_B T_g)). */
+static void disk_units(struct dg_disk *d) {
+  double nsum = 0, msum = 0;
+  for (int j = 0; j < d->K; j++) nsum += d->n_m3[j], msum += d->n_m3[j] * d->m_kg[j];
+  d->dust_to_gas_number = nsum / d->n_g_m3;
+  d->dust_to_gas_mass = msum / (d->n_g_m3 * d->m_g_kg);
+  d->mass_kg = d->m_kg[0], d->length_m = d->sigma_m[0];
+  d->energy_J = DG_K_B * d->T_g_K;
+  d->time_s = d->length_m * sqrt(d->mass_kg / d->energy_J);
+}
+
 int dg_disk_create(struct dg_disk *d, const struct dg_scene *s) {
   memset(d, 0, sizeof *d);
-  const struct dg_disk_params *dp = &s->disk;
-  d->r_AU = d->H_m = NAN;
   d->material = s->material;
   d->sizes_given_as = sizes_given_as(s);
-  if (dp->model == DG_DISK_MMSN) {
-    dg_astro_mmsn(dp->r_AU, dp->mu, &d->T_g_K, &d->n_g_m3, &d->H_m);
-    d->r_AU = dp->r_AU;
-  } else {
-    d->T_g_K = dp->T_g_K, d->n_g_m3 = dp->n_g_m3;
-  }
-  d->m_g_kg = dg_astro_gas_molecule_kg(dp);
+  disk_gas(d, s);
   int dist = s->mixture.distribution, st;
   if (dist == DG_DIST_SIZE_POWER) st = power_bins(d, s);
   else if (dist == DG_DIST_SIZE_LIST) st = list_bins(d, s);
@@ -247,42 +279,41 @@ int dg_disk_create(struct dg_disk *d, const struct dg_scene *s) {
   else st = kmer_bins(d, s);
   if (!st && (dist == DG_DIST_SIZE_POWER || dist == DG_DIST_MASS_GRID ||
               (dist == DG_DIST_SIZE_LIST && dg_scene_given(s, "disk.dust_to_gas"))))
-    normalise(d, s);
-  double nsum = 0, msum = 0;
-  for (int j = 0; !st && j < d->K; j++) {
+    dg_si_normalise(&s->disk, d->n_g_m3, d->m_g_kg, d->K, d->m_kg, d->n_m3);
+  for (int j = 0; !st && j < d->K; j++)
     if (!(d->n_m3[j] > 0 && isfinite(d->n_m3[j]) && d->m_kg[j] > 0 && isfinite(d->m_kg[j])))
       st = dg_scene_fail(s, "mixture.distribution", "bin %d (sigma = %g m) gets n = %g m^-3, "
                          "m = %g kg: an empty or unrepresentable bin (narrow the sizes or "
                          "change mixture.q)", j + 1, d->sigma_m[j], d->n_m3[j], d->m_kg[j]);
-    nsum += d->n_m3[j], msum += d->n_m3[j] * d->m_kg[j];
-  }
   if (st) {
     dg_disk_free(d);
     return st;
   }
-  d->dust_to_gas_number = nsum / d->n_g_m3;
-  d->dust_to_gas_mass = msum / (d->n_g_m3 * d->m_g_kg);
-  d->mass_kg = d->m_kg[0], d->length_m = d->sigma_m[0];
-  d->energy_J = DG_K_B * d->T_g_K;
-  d->time_s = d->length_m * sqrt(d->mass_kg / d->energy_J);
+  disk_units(d);
   return DG_OK;
 }
 
-double dg_disk_akappa(const struct dg_material_params *mt, double sigma, double m, double v_u) {
-  /* kappa_11 = (3/2)^(3/2) Y sqrt(R_eff)/((1 - nu^2) m_eff), R_eff = sigma/4, m_eff = m/2
-   * (docs/corrections.md §2); A kappa^(2/5) carries units (s/m)^(1/5), v_u^(1/5) makes it
-   * a pure number */
-  double kappa = pow(1.5, 1.5) * mt->Y_Pa * sqrt(0.25 * sigma) / ((1.0 - mt->nu * mt->nu) * 0.5 * m);
-  return mt->A_s * pow(kappa, 0.4) * pow(v_u, 0.2);
+int dg_disk_kmers(struct dg_disk *d, const struct dg_scene *s,
+                  const struct dg_material_params *mt, double sigma, int K, const double *w,
+                  double sum_wk) {
+  int st;
+  if (!d->sigma_m && (st = bins_alloc(d, K))) {
+    dg_disk_free(d);
+    return st;
+  }
+  d->material = *mt;
+  d->sizes_given_as = sizes_given_as(s);
+  disk_gas(d, s);
+  kmer_fill(d, s, mt, sigma, w, sum_wk);
+  disk_units(d);
+  return DG_OK;
 }
 
-int dg_disk_mixture(const struct dg_disk *d, const struct dg_scene *s, struct dg_mixture *mx,
+void dg_disk_reduce(const struct dg_disk *d, const struct dg_scene *s, struct dg_mixture *mx,
                     struct dg_restitution *r) {
-  int st = dg_mixture_alloc(mx, d->K);
-  if (st) return st;
   int kmer = s->mixture.distribution < DG_DIST_SIZE_POWER;
-  double l = d->length_m; /* products in the order of `estimate` (astro.c): the same bits */
-  if (kmer) dg_mixture_kmer_shape(mx); /* the same numbers as `estimate` */
+  double l = d->length_m;
+  if (kmer) dg_mixture_kmer_shape(mx); /* x = k, c = k^(1/3), p = k^(10/3) */
   for (int j = 0; j < d->K; j++) {
     if (!kmer) {
       mx->x[j] = d->m_kg[j] / d->mass_kg, mx->c[j] = d->sigma_m[j] / d->length_m;
@@ -290,16 +321,22 @@ int dg_disk_mixture(const struct dg_disk *d, const struct dg_scene *s, struct dg
     }
     mx->m[j] = mx->x[j], mx->sigma[j] = mx->c[j];
     mx->n[j] = d->n_m3[j] * l * l * l;
-    mx->gamma[j] = dg_astro_gamma0(s->disk.drag, d->n_g_m3, d->m_g_kg, d->sigma_m[j],
-                                   d->m_kg[j]) * sqrt(d->energy_J) * d->time_s;
+    mx->gamma[j] = dg_si_gamma0(s->disk.drag, d->n_g_m3, d->m_g_kg, d->sigma_m[j],
+                                d->m_kg[j]) * sqrt(d->energy_J) * d->time_s;
   }
   mx->T_g = 1.0;
+  dg_si_set_akappa(r, &d->material, d->length_m, d->mass_kg, d->length_m / d->time_s);
+}
+
+int dg_disk_mixture(const struct dg_disk *d, const struct dg_scene *s, struct dg_mixture *mx,
+                    struct dg_restitution *r) {
+  int st = dg_mixture_alloc(mx, d->K);
+  if (st) return st;
   if ((st = dg_restitution_create(r, &s->collisions))) {
     dg_mixture_free(mx);
     return st;
   }
-  if (r->varies)
-    r->akappa = dg_disk_akappa(&s->material, d->length_m, d->mass_kg, d->length_m / d->time_s);
+  dg_disk_reduce(d, s, mx, r);
   return DG_OK;
 }
 

@@ -5,7 +5,11 @@
  * The gas comes from [disk] (fixed T_g_K, n_g_m3, or the MMSN at r_AU), the grains' material
  * from [material]. The solvers run in reduced units whose scales are the first bin's mass
  * and diameter and k_B T_g: mass m_u = m_1, length l_u = sigma_1, energy k_B T_g, time
- * t_u = sigma_1 sqrt(m_1/(k_B T_g)), number density 1/sigma_1^3.
+ * t_u = sigma_1 sqrt(m_1/(k_B T_g)), number density 1/sigma_1^3. The SI physics (drag, the
+ * MMSN, grain masses, the dust/gas normalisation, the pair constant) is si.h's; the
+ * SI-to-reduced conversion is dg_disk_reduce, for the solvers and the estimator (astro.h)
+ * alike. In SI a rate such as 2 gamma_1 k_B T_g ~ 1e-25 J/s sits too close to the double
+ * range's ends for a solver that brackets in ln T: the solvers always run reduced.
  */
 #ifndef DG_DISK_H
 #define DG_DISK_H
@@ -34,8 +38,22 @@ int dg_disk_require(const struct dg_scene *s);
  * (an empty bin, a list with non-increasing sizes). */
 int dg_disk_create(struct dg_disk *d, const struct dg_scene *s);
 void dg_disk_free(struct dg_disk *d);
-/* The reduced mixture of the bins, and the restitution model with A kappa_11^(2/5) of the
- * first bin's pair from [material] (viscoelastic; docs/corrections.md §2). */
+/* The estimator's k-mers (astro.h): monomer diameter sigma, material mt, K weights
+ * w_k = n_k/n_1 with sum_wk = sum_k w_k k (dg_kmer_weights), the gas of s's [disk], and the
+ * reduced units. d is zeroed before the first call; later calls with the same K refill it
+ * (no allocation). The bins are not checked (the estimator checks its results). DG_EFAIL
+ * without memory. */
+int dg_disk_kmers(struct dg_disk *d, const struct dg_scene *s,
+                  const struct dg_material_params *mt, double sigma, int K, const double *w,
+                  double sum_wk);
+/* The SI-to-reduced conversion: mx (allocated for d->K species) gets the bins of d in the
+ * reduced units (n sigma_1^3, gamma_0 sqrt(k_B T_g) t_u, x = m/m_1, c = sigma/sigma_1, gas
+ * T_g = 1), and a viscoelastic r A kappa_11^(2/5) of the first bin's pair of d's material
+ * (dg_si_set_akappa; docs/corrections.md §2). */
+void dg_disk_reduce(const struct dg_disk *d, const struct dg_scene *s, struct dg_mixture *mx,
+                    struct dg_restitution *r);
+/* The reduced mixture of the bins and the restitution model of [collisions], through
+ * dg_disk_reduce. */
 int dg_disk_mixture(const struct dg_disk *d, const struct dg_scene *s, struct dg_mixture *mx,
                     struct dg_restitution *r);
 /* The scene `s` with its evolve and dsmc times [s] and temperatures [K] in the reduced units
@@ -52,9 +70,6 @@ void dg_disk_record_units(struct dg_record *rec, const struct dg_disk *d,
  * text scalars size_convention = diameter (every sigma of the output is a diameter) and
  * sizes_given_as = radius | mass; nothing for diameters (the outputs as they were). */
 void dg_disk_record_sizes(struct dg_record *rec, const struct dg_scene *s);
-/* A kappa^(2/5) of two equal grains of diameter sigma and mass m [SI], times v_u^(1/5) of
- * velocity unit v_u: the reduced akappa of Eq. epsx (docs/corrections.md §2). */
-double dg_disk_akappa(const struct dg_material_params *mt, double sigma, double m, double v_u);
 
 /* Two-column list files ("a b" rows, '#' comments; docs/input.md): row() for each, whose
  * nonzero status stops the reading. `where` names mixture.list for messages, `fields` the

@@ -7,7 +7,6 @@
 
 #include "dsmc_run.h"
 
-#include "astro.h"
 #include "sticking.h"
 
 #define SUBSTEPS 10 /* advance in tenths of a sample interval (checkpoint and stop granularity) */

@@ -316,6 +316,10 @@ static inline double dg_restitution_eps_clamped(const struct dg_restitution *r, 
 /* A kappa_ki^(2/5) = akappa (kappa_ki/kappa_11)^(2/5) = akappa G^(1/10) for species indices
  * a, b of the mixture (Eq. kappa corrected, docs/corrections.md §2). */
 double dg_akappa_pair(const struct dg_mixture *mx, double akappa, int a, int b);
+/* s of Eq. epsx at the thermal normal speed sqrt(4 T1/m1) of a monomer pair (mass m1) at
+ * temperature T1 (reduced units): the largest s of a mixture at T1, checked against
+ * r->s_valid by the estimator and the theory engines. */
+double dg_restitution_s_thermal(const struct dg_restitution *r, double T1, double m1);
 
 /* ---- cooling rates (cooling.c) ---------------------------------------------------------- */
 /* Q_ki = T_k xi_ki, the rate at which collisions with species i lower T_k, at arbitrary T_k,

@@ -56,6 +56,12 @@ double dg_akappa_pair(const struct dg_mixture *mx, double akappa, int a, int b) 
   return akappa * pow(dg_mixture_pair_G(mx, a, b), 0.1);
 }
 
+/* s of Eq. epsx at the thermal normal speed of a monomer pair, |v_n| ~ sqrt(2 T1/m_eff) =
+ * sqrt(4 T1/m1): sqrt(akappa) (4 T1/m1)^(1/20). */
+double dg_restitution_s_thermal(const struct dg_restitution *r, double T1, double m1) {
+  return sqrt(r->akappa) * pow(4 * T1 / m1, 0.05);
+}
+
 /* ---- the contact equation --------------------------------------------------------------- */
 static int contact_rhs(double t, const double y[], double dydt[], void *params) {
   (void)t;

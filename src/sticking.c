@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "astro.h"
+#include "si.h"
 
 const char *const dg_adhesion_name[3] = {"paper", "chokshi", "thornton_ning"};
 const char *const dg_preset_name[3] = {"paper", "silica", "water_ice"};
@@ -13,15 +13,23 @@ const char *const dg_preset_name[3] = {"paper", "silica", "water_ice"};
 double dg_stick_threshold(const struct dg_material_params *mt, double sigma_a, double sigma_b) {
   double E;
   if (mt->adhesion == DG_ADH_PAPER) {
-    E = dg_astro_wad(mt->chi_J_m2, mt->Y_Pa, mt->nu, sigma_a, sigma_b); /* Eq. Wad */
+    E = dg_si_wad(mt->chi_J_m2, mt->Y_Pa, mt->nu, sigma_a, sigma_b); /* Eq. Wad */
   } else {
-    double Ra = 0.5 * sigma_a, Rb = 0.5 * sigma_b, R = Ra * Rb / (Ra + Rb);
+    double R = dg_si_pair_radius(sigma_a, sigma_b);
     double Es = mt->Y_Pa / (2.0 * (1.0 - mt->nu * mt->nu));
     double base = cbrt(pow(mt->chi_J_m2, 5) * pow(R, 4) / (Es * Es)); /* (chi^5 R^4/E*^2)^(1/3) */
     double c = mt->adhesion == DG_ADH_CHOKSHI ? DG_CHOKSHI_DT97 : DG_THORNTON_NING;
     E = (mt->adhesion == DG_ADH_CHOKSHI ? 8.0 * M_PI / 3.0 : 0.5) * c * c * base;
   }
   return mt->W_ad_scale * E;
+}
+
+int dg_stick_bounces(double W, double T) {
+  return T > W; /* Eq. cond */
+}
+
+double dg_stick_fraction(double W, double T) {
+  return -expm1(-W / T); /* docs/corrections.md §15 */
 }
 
 /* docs/estimate.md gives the source of every value. */
@@ -62,8 +70,8 @@ int dg_sticking_create(struct dg_sticking *st, const struct dg_material_params *
       double W = dg_stick_threshold(mt, sigma_m[k], sigma_m[i]);
       double T = dg_pair_T_eff(m_kg[k], m_kg[i], T_J[k], T_J[i]);
       st->W_ad_J[e] = st->W_ad_J[f] = W, st->T_eff_J[e] = st->T_eff_J[f] = T;
-      st->bounce[e] = st->bounce[f] = T > W;           /* Eq. cond for the pair */
-      st->f_stick[e] = st->f_stick[f] = -expm1(-W / T); /* docs/corrections.md §15 */
+      st->bounce[e] = st->bounce[f] = dg_stick_bounces(W, T);
+      st->f_stick[e] = st->f_stick[f] = dg_stick_fraction(W, T);
     }
   return DG_OK;
 }

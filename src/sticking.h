@@ -27,6 +27,12 @@
 #define DG_CHOKSHI_DT97 1.07  /* Dominik & Tielens 1997 (Chokshi et al. 1993: 3.86) */
 #define DG_THORNTON_NING 1.84 /* Thornton & Ning 1998 */
 double dg_stick_threshold(const struct dg_material_params *mt, double sigma_a, double sigma_b);
+/* What the rule says of a pair of threshold W whose normal impacts have the temperature T
+ * (energies, any one unit; T the pair's T_eff, or the common T_1 of the estimate): it
+ * bounces when T > W (Eq. cond), and a fraction 1 - exp(-W/T) of its collisions stick (the
+ * normal impact energy is exponential with mean T, docs/corrections.md §15). */
+int dg_stick_bounces(double W, double T);
+double dg_stick_fraction(double W, double T);
 /* The names of enum dg_adhesion and enum dg_preset (as the scene keys spell them). */
 extern const char *const dg_adhesion_name[3], *const dg_preset_name[3];
 /* The values of a preset: rho, Y, nu, chi (A_s is not known for any, left at 0). */

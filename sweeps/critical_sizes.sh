@@ -21,15 +21,16 @@ FNR == 1 { h = 0; sw = name(FILENAME) }
 /^#/ { next }
 !h { delete c; for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
 # the MRN runs (row = all: one row per bin; the scalars repeat): the first bin of each point
-# gives the sigma_stick_self_m of the point and the smallest diameter; 0 found (the bin below
-# bounces), 1 the smallest bin sticks (an upper bound), -1 no bin sticks
+# gives the sigma_stick_self_m of the point and whether that bin bounces off itself
+# (bounce_self, the engine'"'"'s sticking rule); 0 found (the first bin bounces), 1 the smallest
+# bin sticks (an upper bound), -1 no bin sticks
 sw ~ /^disk-/ {
   if ($c["point_status"] != 0 || $c["k"] != 1) next
   if (sw == "disk-mmsn" && $c["disk.dust_to_gas"] + 0 != 0.01) next
   pk = sw == "disk-mmsn" ? "mmsn|" $c["r_AU"] : "cloud|" $c["n_g_m3"]
   v = $c["sigma_stick_self_m"]
   poly[pk] = v
-  pst[pk] = (v == "nan" || v == "-nan") ? -1 : (v == $c["sigma_m"]) ? 1 : 0
+  pst[pk] = (v == "nan" || v == "-nan") ? -1 : ($c["bounce_self"] == 0) ? 1 : 0
   next
 }
 {

@@ -15,6 +15,7 @@
 
 #include "astro.h"
 #include "check.h"
+#include "si.h"
 #include "sticking.h"
 #include "sweep.h"
 
@@ -92,11 +93,11 @@ static void test_point(void) {
         h.T1, h.W);
   /* A literal check of W_ad, from python with a different formula layout:
    * 0.09*(pi**5 * 0.0137**5 * (2.385e-7/4)**4 * (1.5*(1-0.0625)/1.7e9)**2)**(1/3) */
-  CHECK_REL(dg_astro_wad(0.0137, 1.7e9, 0.25, 2.385e-7, 2.385e-7), 9.76502833865805e-20, 1e-13,
+  CHECK_REL(dg_si_wad(0.0137, 1.7e9, 0.25, 2.385e-7, 2.385e-7), 9.76502833865805e-20, 1e-13,
             "W_ad literal (python)");
   /* Unequal pair: R_eff = R_a R_b/(R_a + R_b). */
   double Ra = 0.5e-7, Rb = 2.5e-6, R = Ra * Rb / (Ra + Rb), D = 1.5 * (1 - 0.0625) / 1.7e9;
-  CHECK_REL(dg_astro_wad(0.0137, 1.7e9, 0.25, 2 * Ra, 2 * Rb),
+  CHECK_REL(dg_si_wad(0.0137, 1.7e9, 0.25, 2 * Ra, 2 * Rb),
             0.09 * cbrt(pow(M_PI * 0.0137, 5) * pow(R, 4) * D * D), 1e-13, "W_ad unequal pair");
 }
 
@@ -291,16 +292,16 @@ static void test_adhesion_models(void) {
   CHECK_REL(dg_stick_threshold(&mt, sg, sb), 0.5 * ms * vs * vs, 1e-13,
             "thornton_ning: m* v_s^2/2 of Thornton & Ning, 10 nm on 1 um");
   mt.adhesion = DG_ADH_PAPER;
-  CHECK(dg_stick_threshold(&mt, sg, sb) == dg_astro_wad(0.025, 5.4e10, 0.17, sg, sb),
+  CHECK(dg_stick_threshold(&mt, sg, sb) == dg_si_wad(0.025, 5.4e10, 0.17, sg, sb),
         "paper: Eq. Wad itself, bit for bit", "%.17g", dg_stick_threshold(&mt, sg, sb));
   mt.W_ad_scale = 2.5;
-  CHECK_REL(dg_stick_threshold(&mt, sg, sb), 2.5 * dg_astro_wad(0.025, 5.4e10, 0.17, sg, sb),
+  CHECK_REL(dg_stick_threshold(&mt, sg, sb), 2.5 * dg_si_wad(0.025, 5.4e10, 0.17, sg, sb),
             2.3e-16, "W_ad_scale multiplies the threshold (one rounding)");
   /* The ratio to Eq. Wad does not depend on the size or the temperature: chokshi
    * (8 pi/3) 1.07^2 / (0.09 pi^(5/3) (9/16)^(1/3)) = 19.158 (with Chokshi et al.'s own
    * 3.86 it would be 249.3), thornton_ning (1.84^2/2)/(...) = 3.3812 (python, 5 digits) */
   mt.W_ad_scale = 1;
-  double W0 = dg_astro_wad(0.025, 5.4e10, 0.17, 5e-9, 5e-9);
+  double W0 = dg_si_wad(0.025, 5.4e10, 0.17, 5e-9, 5e-9);
   mt.adhesion = DG_ADH_CHOKSHI;
   CHECK_REL(dg_stick_threshold(&mt, 5e-9, 5e-9) / W0, 19.158, 5e-5,
             "chokshi / paper = 19.158 for 5 nm silicate (5 digits)");

@@ -25,6 +25,7 @@
 
 #include "astro.h"
 #include "check.h"
+#include "si.h"
 #include "engine.h"
 #include "records.h"
 #include "sticking.h"
@@ -600,7 +601,7 @@ static void test_pairs_rules(void) {
       double sk = cell(&br, k - 1, "sigma_m"), si = cell(&br, i - 1, "sigma_m");
       double Tk = cell(&br, k - 1, "T_K"), Ti = cell(&br, i - 1, "T_K");
       double mk = cell(&br, k - 1, "m_kg"), mi = cell(&br, i - 1, "m_kg");
-      double W = dg_astro_wad(0.01, 2e9, 0.25, sk, si), Te = (mi * Tk + mk * Ti) / (mk + mi);
+      double W = dg_si_wad(0.01, 2e9, 0.25, sk, si), Te = (mi * Tk + mk * Ti) / (mk + mi);
       ok = cell(&pr, r, "k") == k && cell(&pr, r, "i") == i && cell(&pr, r, "sigma_k_m") == sk &&
            cell(&pr, r, "sigma_i_m") == si && cell(&pr, r, "T_k_K") == Tk &&
            cell(&pr, r, "T_i_K") == Ti && cell(&pr, r, "W_ad_J") == W &&
