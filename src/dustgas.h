@@ -4,7 +4,8 @@
  *
  * Units. The kinetic theory and the DSMC work in reduced units: k_B = 1, masses in units of
  * the scene's m1, lengths in units of sigma1, temperatures in units chosen by the user (T_g is
- * given in them). The SI estimator (astro.h) converts to these units before calling the theory.
+ * given in them). Disk scenes and the SI estimator convert to these units before calling the
+ * theory (dg_disk_reduce, disk.h; the SI physics is si.h).
  *
  * Errors. Functions return a DG_* status (0 = success). A failing function stores a message
  * with dg_error_set(); the command line prints dg_error_message() and exits with the status:
@@ -167,7 +168,7 @@ struct dg_dsmc_params {
   double max_updates;    /* refuse a run estimated above this many grain updates (1e11) */
 };
 
-/* [disk] and [material]: the SI estimator (astro.h). */
+/* [disk] and [material]: disk scenes (disk.h) and the SI estimator (astro.h), SI physics si.h. */
 struct dg_disk_params {
   double T_g_K;          /* gas temperature [K] */
   double n_g_m3;         /* gas number density [m^-3] */

@@ -48,6 +48,44 @@ static void test_one_bin(void) {
   }
 }
 
+/* The estimator's k-mers (dg_disk_kmers, refilled at each diameter of its search) and a disk
+ * scene's (dg_disk_create) go through the one conversion dg_disk_reduce: after a refill at
+ * another diameter, the k-mers of disk.sigma_m give the disk scene's reduced mixture and pair
+ * constant bit for bit. */
+static void test_kmers_one_conversion(void) {
+  static struct dg_scene s;
+  int st = load_scene(&s, dir, "kmers", ONE_SIZE, "mixture.kmax=6", "disk.dust_to_gas_by=mass",
+                      "collisions.model=viscoelastic", "material.A_s=2e-11", NULL);
+  struct dg_disk a, b = {0};
+  struct dg_mixture ma, mb;
+  struct dg_restitution ra = {0}, rb = {0};
+  int K = 0, same = 0;
+  double *w = NULL, sum_wk;
+  if (!st) st = dg_disk_create(&a, &s);
+  if (!st && !(st = dg_disk_mixture(&a, &s, &ma, &ra))) {
+    if (!(st = dg_kmer_weights(&s, &K, &w, &sum_wk)) &&
+        !(st = dg_disk_kmers(&b, &s, &s.material, 7e-8, K, w, sum_wk)) &&
+        !(st = dg_disk_kmers(&b, &s, &s.material, s.disk.sigma_m, K, w, sum_wk)) &&
+        !(st = dg_mixture_alloc(&mb, K))) {
+      if (!(st = dg_restitution_create(&rb, &s.collisions))) {
+        dg_disk_reduce(&b, &s, &mb, &rb);
+        same = K == ma.K && ra.akappa == rb.akappa && ra.akappa > 0;
+        for (int j = 0; same && j < K; j++)
+          same = ma.n[j] == mb.n[j] && ma.m[j] == mb.m[j] && ma.sigma[j] == mb.sigma[j] &&
+                 ma.gamma[j] == mb.gamma[j] && ma.x[j] == mb.x[j] && ma.c[j] == mb.c[j] &&
+                 ma.p[j] == mb.p[j] && a.n_m3[j] == b.n_m3[j] && a.m_kg[j] == b.m_kg[j];
+        dg_restitution_free(&rb);
+      }
+      dg_mixture_free(&mb);
+    }
+    dg_restitution_free(&ra), dg_mixture_free(&ma), dg_disk_free(&a);
+  }
+  free(w), dg_disk_free(&b);
+  CHECK(!st && same, "estimator k-mers refilled = disk scene k-mers, bit for bit (one conversion)",
+        "st %d (%s), K %d, akappa %.17g %.17g", st, st ? dg_error_message() : "", K, ra.akappa,
+        rb.akappa);
+}
+
 /* A size_list of diameters sigma_1 k^(1/3) with densities n_1 k^-3 is the k-mer mixture of
  * disk.sigma_m = sigma_1: the same T_k (to the solver's tolerance), masses and sizes. */
 static void test_list_is_kmers(void) {
@@ -295,6 +333,7 @@ static void test_user_grids(void) {
 int main(void) {
   if (!mkdtemp(dir)) return 1;
   test_one_bin();
+  test_kmers_one_conversion();
   test_list_is_kmers();
   test_power_bins();
   test_evolve_si();
