@@ -1,4 +1,5 @@
-/* sticking.h: the sticking matrix of a set of size bins (docs/sticking.md).
+/* sticking.h: the sticking rule, and the sticking matrix of a set of size bins
+ * (docs/sticking.md).
  *
  * For bins k, i with diameters sigma, masses m and granular temperatures T (energies k_B T,
  * J): the adhesion work W_ad(k, i) of Eq. Wad with the pair's R_eff, the effective
