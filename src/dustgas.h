@@ -4,7 +4,8 @@
  *
  * Units. The kinetic theory and the DSMC work in reduced units: k_B = 1, masses in units of
  * the scene's m1, lengths in units of sigma1, temperatures in units chosen by the user (T_g is
- * given in them). The SI estimator (astro.h) converts to these units before calling the theory.
+ * given in them). Disk scenes and the SI estimator convert to these units before calling the
+ * theory (dg_disk_reduce, disk.h; the SI physics is si.h).
  *
  * Errors. Functions return a DG_* status (0 = success). A failing function stores a message
  * with dg_error_set(); the command line prints dg_error_message() and exits with the status:
@@ -167,7 +168,7 @@ struct dg_dsmc_params {
   double max_updates;    /* refuse a run estimated above this many grain updates (1e11) */
 };
 
-/* [disk] and [material]: the SI estimator (astro.h). */
+/* [disk] and [material]: disk scenes (disk.h) and the SI estimator (astro.h), SI physics si.h. */
 struct dg_disk_params {
   double T_g_K;          /* gas temperature [K] */
   double n_g_m3;         /* gas number density [m^-3] */
@@ -320,6 +321,10 @@ static inline double dg_restitution_eps_clamped(const struct dg_restitution *r, 
 /* A kappa_ki^(2/5) = akappa (kappa_ki/kappa_11)^(2/5) = akappa G^(1/10) for species indices
  * a, b of the mixture (Eq. kappa corrected, docs/corrections.md §2). */
 double dg_akappa_pair(const struct dg_mixture *mx, double akappa, int a, int b);
+/* s of Eq. epsx at the thermal normal speed sqrt(4 T1/m1) of a monomer pair (mass m1) at
+ * temperature T1 (reduced units): the largest s of a mixture at T1, checked against
+ * r->s_valid by the estimator and the theory engines. */
+double dg_restitution_s_thermal(const struct dg_restitution *r, double T1, double m1);
 
 /* ---- cooling rates (cooling.c) ---------------------------------------------------------- */
 /* Q_ki = T_k xi_ki, the rate at which collisions with species i lower T_k, at arbitrary T_k,
