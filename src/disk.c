@@ -7,7 +7,7 @@
 
 #include "constants.h"
 
-#include "engine.h"
+#include "record.h"
 #include "si.h"
 #include "sticking.h"
 

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "engine.h"
+#include "record.h"
 
 void dg_record_init(struct dg_record *r, const char *command, const struct dg_scene *s) {
   memset(r, 0, sizeof *r);

@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "engine.h"
+#include "record.h"
 #include "sweep_priv.h"
 
 /* ---- collection ------------------------------------------------------------------------- */
