@@ -11,15 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <time.h>
 
 #include "dsmc_run.h"
-
-static double wall(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* CPU seconds of the process (all threads): on a shared machine, a measure of the work
  * that time slicing does not inflate. */
@@ -74,10 +67,10 @@ int main(int argc, char **argv) {
       /* warm-up to t = 0.05, then time a run of about 2 collisions per grain (at least) */
       dg_dsmc_advance(d, 0.05, NULL);
       struct dg_dsmc_stats s0 = d->st;
-      double t0 = wall(), tsim = d->t, c0 = cpu();
+      double t0 = dg_wall_seconds(), tsim = d->t, c0 = cpu();
       double target = sizes[si] >= 1e8 ? 0.15 : 0.5;
       dg_dsmc_advance(d, tsim + target, NULL);
-      double w = wall() - t0, cs = cpu() - c0, load = 0;
+      double w = dg_wall_seconds() - t0, cs = cpu() - c0, load = 0;
       FILE *la = fopen("/proc/loadavg", "r");
       if (la) {
         if (fscanf(la, "%lf", &load) != 1) load = 0;

@@ -12,18 +12,11 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
 #include "dustgas.h"
-
-static double wall(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static int cmp(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
@@ -102,9 +95,9 @@ int main(int argc, char **argv) {
     double *T = malloc(mx.K * sizeof *T), times[7], res;
     int it = 0;
     for (int rep = 0; rep < 7; rep++) {
-      double t0 = wall();
+      double t0 = dg_wall_seconds();
       dg_steady_full(&mx, &r, &s.steady, T, &it, &res);
-      times[rep] = wall() - t0;
+      times[rep] = dg_wall_seconds() - t0;
     }
     qsort(times, 7, sizeof *times, cmp);
     fprintf(f, "steady\t%s\tnewton\t%g\t%d\t%d\t0\t%.3g\t%.4f\n", names[m], s.steady.tol, mx.K,
@@ -135,9 +128,9 @@ int main(int argc, char **argv) {
     for (int j = 0; j < 4; j++) {
       strcpy(s.evolve.stepper, steppers[i]);
       s.evolve.rtol = rtols[j];
-      double t0 = wall();
+      double t0 = dg_wall_seconds();
       int st = dg_evolve(&mx, &r, &s.evolve, nt, t, T, &done, &steps);
-      double w = wall() - t0, err = 0;
+      double w = dg_wall_seconds() - t0, err = 0;
       for (int a = K; a < nt * K; a++) err = fmax(err, fabs(T[a] / ref[a] - 1));
       fprintf(f, "evolve\tconstant\t%s\t%g\t%d\t0\t%lu\t%.3g\t%.5f\n", steppers[i], rtols[j], K,
               steps, st ? NAN : err, w);
@@ -160,11 +153,11 @@ int main(int argc, char **argv) {
     double *Tn = malloc((size_t)n * mx.K * sizeof *Tn);
     for (int j = 0; j < n; j++) tt[j] = 0.2 * j;
     for (int rep = 0; rep < 2; rep++) {
-      double t0 = wall();
+      double t0 = dg_wall_seconds();
       unsigned long so = old_evolve(&mx, &r, gsl_odeiv2_step_msbdf, n, tt, To);
-      double t1 = wall();
+      double t1 = dg_wall_seconds();
       dg_evolve(&mx, &r, &e.evolve, n, tt, Tn, &done, &steps);
-      double t2 = wall(), dev = 0;
+      double t2 = dg_wall_seconds(), dev = 0;
       for (size_t a = mx.K; a < (size_t)n * mx.K; a++) dev = fmax(dev, fabs(Tn[a] / To[a] - 1));
       const char *pick = dg_stepper_choose(&mx, &r, &e.evolve);
       fprintf(f, "evolve-old\t%s\tmsbdf\t1e-10\t%d\t0\t%lu\t0\t%.3f\n", names[m], mx.K, so,

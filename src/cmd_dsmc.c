@@ -143,9 +143,8 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
 #define TIME(name, v) dg_record_num(f, dd ? name "_s" : name, (v) * tu)
   dg_record_num(f, "seed", (double)s->dsmc.seed);
   dg_record_num(f, "threads", d->threads);
-  dg_record_text(f, "thermostat", d->thermostat == DG_THERMO_EXACT   ? "exact"
-                                  : d->thermostat == DG_THERMO_PAPER ? "paper"
-                                                                     : "gaussian");
+  static const char *const thermostat[] = {DG_THERMOSTATS(DG_ENUM_NAME)};
+  dg_record_text(f, "thermostat", thermostat[d->thermostat]);
   dg_record_num(f, "N", (double)d->N);
   dg_record_num(f, "K", d->K);
   if (dd) {

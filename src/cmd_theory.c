@@ -3,18 +3,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "commands.h"
 #include "disk.h"
 #include "engine.h"
 #include "sticking.h"
-
-static double wall(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* What a theory scene gives the solvers: the mixture and restitution model in reduced units,
  * the scene as they read it (disk units: times and temperatures converted, dg_disk_scene),
@@ -182,13 +175,13 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
   const struct dg_scene *s = &t.rs;
   struct dg_mixture mx = t.mx;
   struct dg_restitution r = t.r;
-  double *T = NULL, *y = NULL, residual = NAN, t0 = wall(), T1s = NAN, son_res = NAN;
+  double *T = NULL, *y = NULL, residual = NAN, t0 = dg_wall_seconds(), T1s = NAN, son_res = NAN;
   int iterations = 0, son_it = 0, sonine = s->theory.closure == DG_CLOSURE_SONINE;
   /* viscoelastic: b depends on T1, so the cubic is evaluated with b(T1) of EqT1's root */
   int need_single = s->output.single || (s->output.cubic && r.varies);
   if (need_single && (st = dg_steady_single(&mx, &r, &T1s))) goto done;
   double b = dg_b_of_T1(&mx, &r, r.varies ? T1s : mx.T_g), x = dg_cubic_root(b);
-  double t1 = wall();
+  double t1 = dg_wall_seconds();
   if (s->output.full && mx.K >= DG_STEADY_NOTE_K)
     fprintf(stderr, "dustgas steady: the full system of K = %d species: a dense %.3g GB "
             "Jacobian, about %.3g Gflop a Newton iteration (LU), up to steady.max_iter = %d "
@@ -205,7 +198,7 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
     st = dg_steady_full(&mx, &r, &sp, T, &iterations, &residual);
     if (st) goto done;
   }
-  double t2 = wall();
+  double t2 = dg_wall_seconds();
   if (sonine) { /* from the Maxwellian T_k */
     if (!(y = malloc(2 * (size_t)mx.K * sizeof *y))) {
       st = dg_error_set(DG_EFAIL, "out of memory");
@@ -214,7 +207,7 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
     memcpy(y, T, mx.K * sizeof *T);
     if ((st = dg_sonine_steady(&mx, r.epsilon, &s->steady, y, &son_it, &son_res))) goto done;
   }
-  double t3 = wall();
+  double t3 = dg_wall_seconds();
   dg_record_text(rec, "restitution", r.name);
   dg_record_num(rec, "K", mx.K);
   if (t.disk) dg_disk_record_units(rec, &t.d, &r);
@@ -353,9 +346,9 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
   ep.progress = show_progress ? evolve_progress : NULL;
   ep.sonine = sonine;
   const char *stepper = dg_stepper_choose(&mx, &r, &ep);
-  double t0 = wall();
+  double t0 = dg_wall_seconds();
   st = dg_evolve(&mx, &r, &ep, nt, t, T, &done, &steps);
-  double t1 = wall();
+  double t1 = dg_wall_seconds();
   if (progress_shown) fprintf(stderr, "\n");
   if (st && r.varies && isfinite(r.s_valid)) { /* the likeliest cause: the series' range */
     double sth = sqrt(r.akappa) * pow(4 * fmax(ep.T0, mx.T_g) / mx.m[0], 0.05);

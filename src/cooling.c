@@ -34,7 +34,7 @@ static inline double pair_Q(const struct dg_restitution *r, double pre, double m
     q = sak > 0 ? sak * exp(0.05 * log(G * 2 * s2)) : 0;
     r->moments(r, q, F, dF);
   } else { /* constant eps: no call in the inner loop */
-    F[0] = 1 + r->epsilon, F[1] = F[0] * F[0], dF[0] = dF[1] = 0;
+    dg_restitution_constant_F(r, F), dF[0] = dF[1] = 0;
   }
   double Q = pre * s * (Tk * F[0] - 0.5 * meff * s2 * F[1]);
   if (dQk) {
@@ -71,7 +71,8 @@ void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, con
   double *a = w, *sum = w + K;
   for (int k = 0; k < K; k++) a[k] = T[k] / mx->m[k], sum[k] = 0;
   if (J) memset(J, 0, (size_t)K * K * sizeof *J);
-  double F[2] = {1 + r->epsilon, (1 + r->epsilon) * (1 + r->epsilon)}, dF[2] = {0, 0};
+  double F[2] = {0, 0}, dF[2] = {0, 0};
+  if (!r->varies) dg_restitution_constant_F(r, F);
   for (int k = 0; k < K; k++) {
     for (int i = k; i < K; i++) {
       double s2 = a[k] + a[i], s = sqrt(s2), q = 0;

@@ -178,6 +178,9 @@ static int chunks_build(struct dg_dsmc *d) {
   return DG_OK;
 }
 
+/* the 1e-12 guards against n_k = k^-3 rounding just below an integer */
+double dg_dsmc_grains(double N1, double n_k, double n_1) { return floor(N1 * n_k / n_1 * (1 + 1e-12)); }
+
 int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
                    const struct dg_restitution *r, const struct dg_dsmc_params *p,
                    const struct dg_dsmc_opts *o) {
@@ -187,11 +190,10 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   if (o) d->opt = *o;
 
   double n1 = mx->n[0];
-  /* N_k = floor(N1 n_k / n1); the 1e-12 guards against n_k = k^-3 rounding just below. */
   int K = 0;
   uint64_t N = 0;
   for (int j = 0; j < mx->K; j++) {
-    double nk = floor(p->N1 * mx->n[j] / n1 * (1 + 1e-12));
+    double nk = dg_dsmc_grains(p->N1, mx->n[j], n1);
     if (!(nk < UINT32_MAX)) { /* also before the cast, which would overflow */
       free(d);
       return dg_error_set(DG_EINPUT, "species %d: N_k = N1 n_k/n1 = %g grains; at most 2^32 - 2 "
@@ -223,8 +225,6 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   dg_rng_init(&d->rng, d->seed);
   d->threads = p->threads < 1 ? 1 : p->threads > P ? P : p->threads;
   d->r = r;
-  d->eps_const = !r->varies;
-  d->epsilon = r->epsilon;
   int fail = 0;
   d->off = xcalloc(K, 8, &fail), d->cnt = xcalloc(K, 8, &fail);
   d->m = xcalloc(K, 8, &fail), d->sigma = xcalloc(K, 8, &fail), d->gamma = xcalloc(K, 8, &fail);
@@ -232,7 +232,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   d->coll_species = xcalloc(K, 8, &fail);
   if (d->opt.pair_counts) d->coll_pairs = xcalloc((size_t)K * K, 8, &fail);
   d->g = fail ? NULL : big_alloc(N * sizeof *d->g);
-  if (!d->eps_const) d->sqrt_akappa = xcalloc((size_t)K * K, 4, &fail);
+  if (r->varies) d->sqrt_akappa = xcalloc((size_t)K * K, 4, &fail);
   if (fail || !d->g) {
     dg_dsmc_free(d);
     return dg_error_set(DG_EFAIL, "dsmc: out of memory for %llu grains (%.2f GB)",
@@ -240,7 +240,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   }
   uint64_t off = 0;
   for (int j = 0; j < K; j++) {
-    d->cnt[j] = (uint64_t)floor(p->N1 * mx->n[j] / n1 * (1 + 1e-12));
+    d->cnt[j] = (uint64_t)dg_dsmc_grains(p->N1, mx->n[j], n1);
     d->off[j] = off;
     off += d->cnt[j];
     d->m[j] = mx->m[j], d->sigma[j] = mx->sigma[j];

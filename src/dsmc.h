@@ -109,9 +109,7 @@ struct dg_dsmc {
   double T_g, V;         /* gas temperature, volume N1/n1 */
   int thermostat;        /* DG_THERMO_* */
   double h;              /* paper/gaussian: step = time of N h collisions */
-  int eps_const;         /* constant restitution (else viscoelastic through r->eps) */
-  double epsilon;        /* the constant */
-  const struct dg_restitution *r;
+  const struct dg_restitution *r; /* eps of a collision: r->epsilon, or r->eps when r->varies */
   float *sqrt_akappa;    /* viscoelastic: sqrt(A kappa_ki^(2/5)), K x K */
   struct dg_dsmc_opts opt;
   unsigned long seed;
@@ -165,6 +163,9 @@ int dg_dsmc_create(struct dg_dsmc **d, const struct dg_mixture *mx,
                    const struct dg_restitution *r, const struct dg_dsmc_params *p,
                    const struct dg_dsmc_opts *o);
 void dg_dsmc_free(struct dg_dsmc *d);
+/* The grains of a species of number density n_k when species 1, of density n_1, has N1:
+ * N_k = floor(N1 n_k / n_1) (dsmc.N1). */
+double dg_dsmc_grains(double N1, double n_k, double n_1);
 
 /* Count, from now on, each species pair's collisions and those whose normal impact energy
  * m_eff (g.e)^2/2 is below W[i K + k], the adhesion work of the pair in the energy unit

@@ -144,11 +144,11 @@ static inline __attribute__((always_inline)) int commit(struct dg_dsmc *d, int p
         th->stick[ik]++;
         th->stick[(size_t)d->K * d->K + ik] += gn * gn < d->stick_g2[ik];
       }
-      double eps = d->epsilon;
-      if (!d->eps_const) {
+      const struct dg_restitution *r = d->r;
+      double eps = r->epsilon;
+      if (r->varies) {
         float ge = fabsf((va[0] - vb[0]) * e[0] + (va[1] - vb[1]) * e[1] + (va[2] - vb[2]) * e[2]);
-        eps = dg_restitution_eps_clamped(d->r,
-                                         d->sqrt_akappa[(size_t)i * d->K + k] * powf(ge, 0.1f));
+        eps = dg_restitution_eps_clamped(r, d->sqrt_akappa[(size_t)i * d->K + k] * powf(ge, 0.1f));
       }
       collide(va, vb, d->m[i], d->m[k], e, eps);
       th->coll_species[i]++;

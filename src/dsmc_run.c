@@ -2,7 +2,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "dsmc_run.h"
@@ -11,12 +10,6 @@
 #include "sticking.h"
 
 #define SUBSTEPS 10 /* advance in tenths of a sample interval (checkpoint and stop granularity) */
-
-static double wall_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* Sample times: dsmc.samples, or by default one every 1/DG_DSMC_SAMPLES_PER_TAU of the
  * fastest relaxation time 1/(2 gamma_k) (101 without a gas), at most 10^7 values a series
@@ -265,7 +258,7 @@ static int disk_setup(const struct dg_scene *s, struct dg_dsmc_result *res,
   }
   for (int j = 0; j < all.K; j++) {
     /* as dg_dsmc_create counts them */
-    double nk = floor(N1 * all.n[j] / all.n[0] * (1 + 1e-12));
+    double nk = dg_dsmc_grains(N1, all.n[j], all.n[0]);
     keep[j] = nk >= s->dsmc.min_grains;
     K += keep[j];
     if (nk > nmax) nmax = nk, most = j + 1;
@@ -322,7 +315,7 @@ static int reduced_setup(const struct dg_scene *s, struct dg_dsmc_result *res) {
 int dg_dsmc_run(const struct dg_scene *s0, const struct dg_dsmc_run_opts *o,
                 struct dg_dsmc_result *res) {
   memset(res, 0, sizeof *res);
-  double w0 = wall_now(), wall_before = 0;
+  double w0 = dg_wall_seconds(), wall_before = 0;
   struct dg_dsmc_params p = s0->dsmc;
   res->s = s0; /* disk_setup replaces it by the reduced scene */
   int st = dg_disk_mode(s0) ? disk_setup(s0, res, &p) : reduced_setup(s0, res);
@@ -352,7 +345,7 @@ int dg_dsmc_run(const struct dg_scene *s0, const struct dg_dsmc_run_opts *o,
     res->resumed = 1, res->t_resumed = d->t;
   }
   res->collisions0 = d->st.collisions;
-  double w1 = wall_now(), last_ck = w1, last_pr = 0;
+  double w1 = dg_wall_seconds(), last_ck = w1, last_pr = 0;
   res->setup_s = w1 - w0;
   double dsub = s->dsmc.t_end / ((res->ns - 1) * (double)SUBSTEPS);
   int nsub = (res->ns - 1) * SUBSTEPS;
@@ -360,9 +353,9 @@ int dg_dsmc_run(const struct dg_scene *s0, const struct dg_dsmc_run_opts *o,
   int first = 0; /* the first averaged sample (summarise) starts the sticking window */
   while (first < res->ns - 1 && first * res->dt_sample <= s->dsmc.transient) first++;
   for (; res->next <= nsub; res->next++) {
-    double a = wall_now();
+    double a = dg_wall_seconds();
     dg_dsmc_advance(d, res->next == nsub ? s->dsmc.t_end : res->next * dsub, stop);
-    double b = wall_now();
+    double b = dg_wall_seconds();
     res->engine_s += b - a;
     if (stop && *stop) break;
     if (res->next % SUBSTEPS == 0) {
@@ -370,7 +363,7 @@ int dg_dsmc_run(const struct dg_scene *s0, const struct dg_dsmc_run_opts *o,
       dg_dsmc_measure(d, res->T + i, res->a2 + i);
       if (res->disk && res->next == first * SUBSTEPS)
         memcpy(res->disk->stick0, d->stick, 2 * (size_t)d->K * d->K * sizeof *d->stick);
-      double c = wall_now();
+      double c = dg_wall_seconds();
       res->sample_s += c - b, b = c;
     }
     if (o->progress && b - last_pr > 0.5) {
@@ -388,7 +381,7 @@ int dg_dsmc_run(const struct dg_scene *s0, const struct dg_dsmc_run_opts *o,
   res->interrupted = stop && *stop;
   res->sampled = res->interrupted ? res->next / SUBSTEPS + (res->next % SUBSTEPS != 0) : res->ns;
   st = summarise(s, res);
-  res->wall_s = wall_before + wall_now() - w0;
+  res->wall_s = wall_before + dg_wall_seconds() - w0;
   if (!st && ck) st = save(ck, s, res, res->wall_s);
   return st;
 }

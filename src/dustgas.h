@@ -29,6 +29,10 @@ const char *dg_error_message(void);
  * (src/, Makefile) differ from it, and "sources N", a checksum of the sources (Makefile). */
 extern const char dg_version[];
 
+/* Seconds on a monotonic clock from an arbitrary origin (wall.c): differences of two calls
+ * time a run (progress reports, the wall_s columns). */
+double dg_wall_seconds(void);
+
 /* ---- text inputs (lex.c; the grammar is docs/input.md) ---------------------------------- */
 #define DG_LINE_MAX 1048576  /* characters in a line of a scene, manifest or list file */
 /* Open a file for reading (a directory is refused); NULL with the
@@ -57,13 +61,36 @@ int dg_number_parse(const char *text, double *v, char *why, size_t nwhy);
 #define DG_MAX_RADII 256     /* radii of one radial profile (disk.radii_AU) */
 #define DG_MAX_JACOBIAN_BYTES 4e9  /* dense K x K Jacobians above this are refused */
 
-enum dg_distribution { DG_DIST_POWER, DG_DIST_FLAT, DG_DIST_LIST, DG_DIST_SIZE_POWER,
-                       DG_DIST_SIZE_LIST, DG_DIST_MASS_GRID };
-enum dg_list_size { DG_LIST_DIAMETER, DG_LIST_RADIUS, DG_LIST_MASS };
-enum dg_eps_model { DG_EPS_CONSTANT, DG_EPS_VISCOELASTIC };
-enum dg_visco_form { DG_VISCO_SERIES, DG_VISCO_EXACT };
-enum dg_thermostat { DG_THERMO_EXACT, DG_THERMO_PAPER, DG_THERMO_GAUSSIAN };
-enum dg_spacing { DG_SPACING_LINEAR, DG_SPACING_LOG };
+/* The values of each enum-valued key and their names in a scene, one list X(id, name) each:
+ * the enum is made of its ids (DG_ENUM_ID), scene.c's table of names (and any other) of its
+ * names (DG_ENUM_NAME), so that a value and its name cannot drift apart. */
+#define DG_ENUM_ID(id, name) id,
+#define DG_ENUM_NAME(id, name) name,
+#define DG_DISTRIBUTIONS(X)                                                                    \
+  X(DG_DIST_POWER, "power") X(DG_DIST_FLAT, "flat") X(DG_DIST_LIST, "list")                   \
+  X(DG_DIST_SIZE_POWER, "size_power") X(DG_DIST_SIZE_LIST, "size_list")                       \
+  X(DG_DIST_MASS_GRID, "mass_grid")
+#define DG_LIST_SIZES(X) \
+  X(DG_LIST_DIAMETER, "diameter") X(DG_LIST_RADIUS, "radius") X(DG_LIST_MASS, "mass")
+#define DG_EPS_MODELS(X) X(DG_EPS_CONSTANT, "constant") X(DG_EPS_VISCOELASTIC, "viscoelastic")
+#define DG_VISCO_FORMS(X) X(DG_VISCO_SERIES, "series") X(DG_VISCO_EXACT, "exact")
+#define DG_THERMOSTATS(X) \
+  X(DG_THERMO_EXACT, "exact") X(DG_THERMO_PAPER, "paper") X(DG_THERMO_GAUSSIAN, "gaussian")
+#define DG_SPACINGS(X) X(DG_SPACING_LINEAR, "linear") X(DG_SPACING_LOG, "log")
+#define DG_CLOSURES(X) X(DG_CLOSURE_MAXWELL, "maxwell") X(DG_CLOSURE_SONINE, "sonine")
+#define DG_PRESETS(X) \
+  X(DG_PRESET_PAPER, "paper") X(DG_PRESET_SILICA, "silica") X(DG_PRESET_WATER_ICE, "water_ice")
+#define DG_ADHESIONS(X)                                                                        \
+  X(DG_ADH_PAPER, "paper") X(DG_ADH_CHOKSHI, "chokshi") X(DG_ADH_THORNTON_NING, "thornton_ning")
+enum dg_distribution { DG_DISTRIBUTIONS(DG_ENUM_ID) };
+enum dg_list_size { DG_LIST_SIZES(DG_ENUM_ID) };
+enum dg_eps_model { DG_EPS_MODELS(DG_ENUM_ID) };
+enum dg_visco_form { DG_VISCO_FORMS(DG_ENUM_ID) };
+enum dg_thermostat { DG_THERMOSTATS(DG_ENUM_ID) };
+enum dg_spacing { DG_SPACINGS(DG_ENUM_ID) };
+enum dg_closure { DG_CLOSURES(DG_ENUM_ID) };
+enum dg_preset { DG_PRESETS(DG_ENUM_ID) };
+enum dg_adhesion { DG_ADHESIONS(DG_ENUM_ID) };
 
 /* What a run computes: [output] keys. Nothing that is not asked for is computed. */
 struct dg_output_params {
@@ -126,7 +153,6 @@ struct dg_steady_params {
 };
 
 /* [theory] The closure of the kinetic theory. */
-enum dg_closure { DG_CLOSURE_MAXWELL, DG_CLOSURE_SONINE };
 struct dg_theory_params {
   int closure;           /* maxwell (the paper) | sonine (T_k and a2_k, constant eps) */
 };
@@ -196,8 +222,6 @@ struct dg_material_params {
   int adhesion;          /* dg_adhesion: the threshold energy of sticking (sticking.h) */
   double W_ad_scale;     /* a plain factor on that energy (default 1) */
 };
-enum dg_preset { DG_PRESET_PAPER, DG_PRESET_SILICA, DG_PRESET_WATER_ICE };
-enum dg_adhesion { DG_ADH_PAPER, DG_ADH_CHOKSHI, DG_ADH_THORNTON_NING };
 struct dg_scene;
 /* Give the [material] keys that the scene did not give the values of its preset
  * (sticking.c, docs/estimate.md); called once by dg_scene_load. */
@@ -312,6 +336,15 @@ extern const double dg_h[21];            /* h_0..h_20 (h_0 = 1 unused) */
 static inline double dg_restitution_eps_clamped(const struct dg_restitution *r, double s) {
   double eps = r->eps(r, s);
   return eps < 0 ? 0 : eps > 1 ? 1 : eps;
+}
+/* The moments of a constant model, F_1 = 1 + eps and F_2 = (1 + eps)^2 (what r->moments gives
+ * at every q), for the loops that skip the call when !r->varies. */
+static inline void dg_restitution_constant_F(const struct dg_restitution *r, double F[2]) {
+  F[0] = 1 + r->epsilon, F[1] = F[0] * F[0];
+}
+/* Elastic grains, which do not cool: eps = 1, or viscoelastic with akappa = 0. */
+static inline int dg_restitution_elastic(const struct dg_restitution *r) {
+  return r->varies ? r->akappa == 0 : r->epsilon == 1;
 }
 /* A kappa_ki^(2/5) = akappa (kappa_ki/kappa_11)^(2/5) = akappa G^(1/10) for species indices
  * a, b of the mixture (Eq. kappa corrected, docs/corrections.md §2). */

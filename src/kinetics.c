@@ -8,7 +8,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cooling_pair.h"
 #include "dustgas.h"
@@ -140,7 +139,7 @@ static inline void pair(const struct ctx *c, int mode, int k, int i, double Cki,
   const struct dg_mixture *mx = c->mx;
   double s2 = c->a[k] + c->a[i], s = sqrt(s2), F[2], D[2] = {0, 0};
   if (mode == ROW_CONSTANT) {
-    F[0] = 1 + c->r->epsilon, F[1] = F[0] * F[0];
+    dg_restitution_constant_F(c->r, F);
   } else if (mode == ROW_TABLE) {
     ft_eval(c->tab, Cki * s2, F, J ? D : NULL);
     D[0] *= Cki, D[1] *= Cki;
@@ -195,7 +194,9 @@ DG_INLINE void row_constant_body(const struct ctx *c, int k, const double *T, do
   const int K = mx->K;
   const double *restrict a = c->a, *restrict m = mx->m, *restrict sg = mx->sigma,
                *restrict n = mx->n;
-  double *restrict sum = c->sum, acc = 0, F0 = 1 + c->r->epsilon, F1 = F0 * F0;
+  double *restrict sum = c->sum, acc = 0, F[2];
+  dg_restitution_constant_F(c->r, F);
+  const double F0 = F[0], F1 = F[1];
 #pragma omp simd reduction(+ : acc)
   for (int i = k + 1; i < K; i++)
     acc += row_term(a[k] + a[i], F0, F1, sg[k], sg[i], m[k], m[i], n[k], n[i], T[k], T[i],
@@ -343,12 +344,6 @@ const char *dg_stepper_choose(const struct dg_mixture *mx, const struct dg_resti
   return S < DG_AUTO_STIFF ? "rk8pd" : "msbdf";
 }
 
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r,
               const struct dg_evolve_params *p, int nt, const double *t, double *T,
               int *nt_done, unsigned long *steps) {
@@ -386,7 +381,7 @@ int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r,
     return dg_error_set(DG_EFAIL, "out of memory for %d species", K);
   }
   gsl_set_error_handler_off();
-  double tt = t[0], w0 = now(), wlast = w0;
+  double tt = t[0], w0 = dg_wall_seconds(), wlast = w0;
   int st = DG_OK, j = 1;
   *nt_done = 1;
   for (; j < nt; j++) {
@@ -419,7 +414,7 @@ int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r,
     }
     memcpy(T + (size_t)j * ny, y, ny * sizeof *y);
     *nt_done = j + 1;
-    double w = now();
+    double w = dg_wall_seconds();
     if (p->progress && w - w0 > 2 && w - wlast > 1) {
       p->progress(tt, t[nt - 1], d->e->count, w - w0);
       wlast = w;

@@ -189,8 +189,7 @@ static double eps_constant(const struct dg_restitution *r, double s) {
 static void moments_constant(const struct dg_restitution *r, double q, double F[2],
                              double dF[2]) {
   (void)q;
-  F[0] = 1 + r->epsilon;
-  F[1] = F[0] * F[0];
+  dg_restitution_constant_F(r, F);
   dF[0] = dF[1] = 0;
 }
 

@@ -28,19 +28,20 @@ struct key {
   const char *help;         /* meaning and unit */
 };
 
-static const char *const dist_names[] = {"power", "flat", "list", "size_power", "size_list",
-                                         "mass_grid", NULL};
-static const char *const list_size_names[] = {"diameter", "radius", "mass", NULL};
-static const char *const model_names[] = {"constant", "viscoelastic", NULL};
-static const char *const visco_names[] = {"series", "exact", NULL};
-static const char *const thermo_names[] = {"exact", "paper", "gaussian", NULL};
-static const char *const spacing_names[] = {"linear", "log", NULL};
+/* Names, index = value: from the lists of dustgas.h, but for disk.dust_to_gas_by, disk.drag and
+ * disk.model, whose enums (astro.h) they follow in order. */
+static const char *const dist_names[] = {DG_DISTRIBUTIONS(DG_ENUM_NAME) NULL};
+static const char *const list_size_names[] = {DG_LIST_SIZES(DG_ENUM_NAME) NULL};
+static const char *const model_names[] = {DG_EPS_MODELS(DG_ENUM_NAME) NULL};
+static const char *const visco_names[] = {DG_VISCO_FORMS(DG_ENUM_NAME) NULL};
+static const char *const thermo_names[] = {DG_THERMOSTATS(DG_ENUM_NAME) NULL};
+static const char *const spacing_names[] = {DG_SPACINGS(DG_ENUM_NAME) NULL};
 static const char *const by_names[] = {"number", "mass", NULL};
 static const char *const drag_names[] = {"paper", "epstein_specular", "epstein_diffuse", NULL};
 static const char *const disk_model_names[] = {"fixed", "mmsn", NULL};
-static const char *const preset_names[] = {"paper", "silica", "water_ice", NULL};
-static const char *const adhesion_names[] = {"paper", "chokshi", "thornton_ning", NULL};
-static const char *const closure_names[] = {"maxwell", "sonine", NULL};
+static const char *const preset_names[] = {DG_PRESETS(DG_ENUM_NAME) NULL};
+static const char *const adhesion_names[] = {DG_ADHESIONS(DG_ENUM_NAME) NULL};
+static const char *const closure_names[] = {DG_CLOSURES(DG_ENUM_NAME) NULL};
 
 #define OFF(f) offsetof(struct dg_scene, f)
 #define NUM(sec, key, ty, f, lo, hi, olo, ohi, def, help) \

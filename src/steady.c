@@ -10,7 +10,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "dustgas.h"
 
@@ -82,15 +81,10 @@ static int no_drag(const struct dg_mixture *mx, int k) {
                       "gas.T_g, gas.gamma01_Tg_power)", k + 1, mx->gamma[k], mx->T_g);
 }
 
-/* Elastic grains (eps = 1, or viscoelastic with akappa = 0) do not cool: T_k = T_g. */
-static int elastic(const struct dg_restitution *r) {
-  return r->varies ? r->akappa == 0 : r->epsilon == 1;
-}
-
 int dg_steady_single(const struct dg_mixture *mx, const struct dg_restitution *r, double *T1) {
   struct single_ctx c = {mx, r};
   gsl_set_error_handler_off();
-  if (elastic(r)) return *T1 = mx->T_g, DG_OK;
+  if (dg_restitution_elastic(r)) return *T1 = mx->T_g, DG_OK;
   if (!(mx->gamma[0] > 0 && isfinite(mx->gamma[0]))) return no_drag(mx, 0);
   double hi = -1e-300, lo = -1, phi_lo, phi_hi = single_phi(hi, &c);
   while ((phi_lo = single_phi(lo, &c)) > 0) {
@@ -151,13 +145,12 @@ int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r,
     goto done;
   }
   for (int k = 0; k < K; k++) T[k] = T1;
-  if (elastic(r)) { /* exact solution; Newton would only chase round-off */
+  if (dg_restitution_elastic(r)) { /* T_k = T_g exactly; Newton would only chase round-off */
     *iterations = 0, *residual = 0;
     goto done;
   }
   double rn = 0;
-  struct timespec t_start;
-  clock_gettime(CLOCK_MONOTONIC, &t_start);
+  double t_start = dg_wall_seconds();
   int it, factored = 0; /* factored: J holds the LU factors of the previous iteration */
   dg_sys_rhs(mx, r, T, F, J);
   for (int k = 0; k < K; k++) rn = fmax(rn, fabs(F[k]) / (2 * mx->gamma[k] * mx->T_g));
@@ -204,11 +197,7 @@ int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r,
     }
     memcpy(T, Tn, K * sizeof *T);
     rn = rnew;
-    if (p->progress) {
-      struct timespec now;
-      clock_gettime(CLOCK_MONOTONIC, &now);
-      p->progress(it + 1, rn, now.tv_sec - t_start.tv_sec + 1e-9 * (now.tv_nsec - t_start.tv_nsec));
-    }
+    if (p->progress) p->progress(it + 1, rn, dg_wall_seconds() - t_start);
     if (rn > p->tol && !(rn < CHORD)) {
       dg_sys_rhs(mx, r, T, F, J);
       factored = 0;
