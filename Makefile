@@ -34,8 +34,7 @@ CFLAGS   += $(GATHER)
 LDLIBS   += $(PKGLIBS) -lhdf5_hl -lz -lm
 LDFLAGS  += -fopenmp $(SAN)
 
-EXCLUDE  ?=
-SRC      := $(filter-out src/main.c $(EXCLUDE),$(wildcard src/*.c))
+SRC      := $(filter-out src/main.c,$(wildcard src/*.c))
 OBJ      := $(SRC:src/%.c=$(BUILD)/obj/%.o)
 TESTSRC  := $(wildcard tests/test_*.c)
 TESTBIN  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%)

@@ -60,7 +60,7 @@ int main(int argc, char **argv) {
       struct dg_dsmc *d;
       struct dg_dsmc_opts o = {0};
       if (dg_mixture_create(&mx, &s.mixture, &s.gas) ||
-          dg_restitution_create(&r, &s.collisions) || dg_dsmc_create(&d, &mx, &r, &s.dsmc, &o)) {
+          dg_restitution_create(&r, &s.collisions) || dg_dsmc_new(&d, &mx, &r, &s.dsmc, &o)) {
         fprintf(stderr, "%s\n", dg_error_message());
         return 1;
       }

@@ -112,6 +112,8 @@ static int write_h5(const char *path, const struct dg_scene *s, const struct dg_
       te *= tu;
       static const char *const si_n[] = {"s", "1 (collisions)"};
       st = dg_h5_observable(h, "collisions_by_pair", 1, &te, np, code, cnt, dd ? si_n : NULL);
+    } else {
+      st = dg_error_set(DG_EFAIL, "out of memory");
     }
     free(code), free(cnt);
   }
@@ -330,7 +332,10 @@ int dg_cmd_dsmc(int argc, char **argv) {
       return DG_EINPUT;
     }
   struct dg_scene *s = malloc(sizeof *s);
-  if (!s) return DG_EFAIL;
+  if (!s) {
+    fprintf(stderr, "dustgas: dsmc: out of memory\n");
+    return DG_EFAIL;
+  }
   int st = dg_args_scene(&a, s);
   if (st) {
     free(s);

@@ -67,15 +67,15 @@ double dg_cooling_Q(const struct dg_mixture *mx, const struct dg_restitution *r,
 void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, const double *T,
                 double *dTdt, double *J) {
   int K = mx->K;
-  double sak = sqrt(r->akappa), *w = malloc(2 * (size_t)K * sizeof *w);
-  double *a = w, *sum = w + K;
-  for (int k = 0; k < K; k++) a[k] = T[k] / mx->m[k], sum[k] = 0;
+  double sak = sqrt(r->akappa), *sum = dTdt; /* sum_i Q_ki, in place */
+  for (int k = 0; k < K; k++) sum[k] = 0;
   if (J) memset(J, 0, (size_t)K * K * sizeof *J);
   double F[2] = {0, 0}, dF[2] = {0, 0};
   if (!r->varies) dg_restitution_constant_F(r, F);
   for (int k = 0; k < K; k++) {
+    double ak = T[k] / mx->m[k];
     for (int i = k; i < K; i++) {
-      double s2 = a[k] + a[i], s = sqrt(s2), q = 0;
+      double s2 = ak + T[i] / mx->m[i], s = sqrt(s2), q = 0;
       if (r->varies) {
         q = sak > 0 ? sak * exp(0.05 * log(dg_mixture_pair_G(mx, k, i) * 2 * s2)) : 0;
         r->moments(r, q, F, dF);
@@ -87,5 +87,4 @@ void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, con
     dTdt[k] = -sum[k] + 2 * mx->gamma[k] * (mx->T_g - T[k]);
     if (J) J[(size_t)k * K + k] -= 2 * mx->gamma[k];
   }
-  free(w);
 }

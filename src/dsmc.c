@@ -63,13 +63,13 @@ static void *big_alloc(size_t size) {
  * drawn INIT_BATCH grains at a time by dg_maxwell_fill, the grains it leaves by
  * dg_maxwell_one itself); then, per species with N_k >= 2, the mean removed and the
  * temperature scaled to T0 exactly. Two passes over the fixed chunks (sums per chunk, then
- * per species in chunk order: deterministic). */
-static void init_velocities(struct dg_dsmc *d, double T0) {
+ * per species in chunk order: deterministic). DG_EFAIL without memory for the sums. */
+static int init_velocities(struct dg_dsmc *d, double T0) {
   struct dg_rng rng = rng_of(d);
   double *cs = calloc(d->nchunk * 4, sizeof *cs), *sp = calloc((size_t)d->K * 5, sizeof *sp);
-  if (!cs || !sp) { /* no memory for the correction: keep the raw Maxwellian */
+  if (!cs || !sp) {
     free(cs), free(sp);
-    cs = sp = NULL;
+    return dg_error_set(DG_EFAIL, "dsmc: out of memory for the initial velocities");
   }
 #pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
   for (uint64_t ch = 0; ch < d->nchunk; ch++) {
@@ -93,9 +93,8 @@ static void init_velocities(struct dg_dsmc *d, double T0) {
         s2 += u[2], s3 += (double)u[2] * u[2];
       }
     }
-    if (cs) cs[4 * ch] = s0, cs[4 * ch + 1] = s1, cs[4 * ch + 2] = s2, cs[4 * ch + 3] = s3;
+    cs[4 * ch] = s0, cs[4 * ch + 1] = s1, cs[4 * ch + 2] = s2, cs[4 * ch + 3] = s3;
   }
-  if (!cs) return;
   for (uint64_t ch = 0; ch < d->nchunk; ch++)
     for (int c = 0; c < 4; c++) sp[5 * d->ch_sp[ch] + c] += cs[4 * ch + c];
   for (int j = 0; j < d->K; j++) {
@@ -115,6 +114,7 @@ static void init_velocities(struct dg_dsmc *d, double T0) {
       for (int c = 0; c < 3; c++) d->g[a].v[c] = (float)((d->g[a].v[c] - x[c]) * x[4]);
   }
   free(cs), free(sp);
+  return DG_OK;
 }
 
 /* The most grains of one species in one sub-system (capP, before the tables exist). */
@@ -181,9 +181,8 @@ static int chunks_build(struct dg_dsmc *d) {
 /* the 1e-12 guards against n_k = k^-3 rounding just below an integer */
 double dg_dsmc_grains(double N1, double n_k, double n_1) { return floor(N1 * n_k / n_1 * (1 + 1e-12)); }
 
-int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
-                   const struct dg_restitution *r, const struct dg_dsmc_params *p,
-                   const struct dg_dsmc_opts *o) {
+int dg_dsmc_new(struct dg_dsmc **dp, const struct dg_mixture *mx, const struct dg_restitution *r,
+                const struct dg_dsmc_params *p, const struct dg_dsmc_opts *o) {
   *dp = NULL;
   struct dg_dsmc *d = calloc(1, sizeof *d);
   if (!d) return dg_error_set(DG_EFAIL, "dsmc: out of memory");
@@ -260,11 +259,11 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   int st = threads_alloc(d);
   if (!st) st = chunks_build(d);
   if (!st) st = dg_dsmc_subs_build(d);
+  if (!st) st = init_velocities(d, p->T0);
   if (st) {
     dg_dsmc_free(d);
     return st;
   }
-  init_velocities(d, p->T0);
   dg_dsmc_epoch_start(d, 0);
   *dp = d;
   return DG_OK;

@@ -154,14 +154,13 @@ struct dg_dsmc {
                             [K^2 + i K + k] those of them with m_eff (g.e)^2/2 < W_ad */
 };
 
-/* Build the system: species from `mx`, restitution `r` (kept by pointer: it must outlive the
+/* Allocate and build the system (*d; free it with dg_dsmc_free): species from `mx`, restitution `r` (kept by pointer: it must outlive the
  * run; its akappa gives the viscoelastic pair constants), [dsmc] parameters `p`, switches `o` (NULL:
  * defaults), and draw the initial Maxwellian at p->T0 (mean velocity of each species removed
  * and its temperature set to T0 exactly, for N_k >= 2). Returns DG_OK or DG_EINPUT / DG_EFAIL
  * with the message set; on success free with dg_dsmc_free. */
-int dg_dsmc_create(struct dg_dsmc **d, const struct dg_mixture *mx,
-                   const struct dg_restitution *r, const struct dg_dsmc_params *p,
-                   const struct dg_dsmc_opts *o);
+int dg_dsmc_new(struct dg_dsmc **d, const struct dg_mixture *mx, const struct dg_restitution *r,
+                const struct dg_dsmc_params *p, const struct dg_dsmc_opts *o);
 void dg_dsmc_free(struct dg_dsmc *d);
 /* The grains of a species of number density n_k when species 1, of density n_1, has N1:
  * N_k = floor(N1 n_k / n_1) (dsmc.N1). */
@@ -184,7 +183,8 @@ int dg_dsmc_advance(struct dg_dsmc *d, double t_end, volatile sig_atomic_t *stop
  * a2[j] = (3/5) <v^4>/<v^2>^2 - 1 (either may be NULL). For the exact thermostat a grain last
  * updated at t0 < t contributes the conditional expectations E[v^2(t)], E[v^4(t)] given
  * v(t0), which are unbiased and need no random numbers (docs/dsmc.md has the formulas).
- * Read-only, and deterministic: the sums run over fixed chunks, whatever the thread count. */
+ * The system is left as it is (grains, clock); the per-chunk sums go to the scratch d->ch_f.
+ * Deterministic: the sums run over fixed chunks, whatever the thread count. */
 void dg_dsmc_measure(struct dg_dsmc *d, double *T, double *a2);
 
 /* Bring every grain to the current time (exact thermostat) and restart the time stamps. */

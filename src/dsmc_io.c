@@ -184,7 +184,8 @@ static int state_check(const struct dg_dsmc *d, const struct header *h, const ui
     const struct dg_dsmc_sub *P = &d->sub[p];
     uint64_t n = 0;
     for (int j = 0; j < K; j++) n += d->phi[(size_t)p * K + j] - d->plo[(size_t)p * K + j];
-    /* the sub-system ran its candidates up to t: (t - t0) R - (n - n0) is in [0, 1) */
+    /* the sub-system ran its candidates up to t: (t - t0) R - (n - n0) is in [0, 1) up to the
+     * rounding of (t - t0) R; only a value outside (-2, 2) is taken for a corrupt record */
     double room = (h->t - P->t0) * P->R - (double)(P->n - P->n0);
     if (P->N != n || !isfinite(P->t0) || !isfinite(P->R) || P->R < 0 || P->n0 > P->n ||
         !(room > -2 && room < 2) || !isfinite(P->t_step) || P->t_step > h->t)
@@ -306,7 +307,8 @@ int dg_dsmc_checkpoint_read(struct dg_dsmc *d, const struct dg_scene *s, const c
   d->nsync = h.nsync, d->st.exchanges = h.exchanges;
   st = dg_dsmc_rebuild(d);
   /* the candidate rates rebuilt from the bounds and slots are the stored ones, so each
-   * sub-system's clock is where its candidates left it: (t - t0) R - (n - n0) in [0, 1) */
+   * sub-system's clock is where its candidates left it: (t - t0) R - (n - n0) in [0, 1) up to
+   * rounding; a value outside (-2, 2) is a corrupt checkpoint */
   for (int p = 0; !st && p < d->P; p++) {
     const struct dg_dsmc_sub *P = &d->sub[p];
     double room = (d->t - P->t0) * P->R - (double)(P->n - P->n0);

@@ -193,6 +193,7 @@ static int summarise(const struct dg_scene *s, struct dg_dsmc_result *res) {
   res->first = first, res->n = res->sampled - first;
   res->window = res->n * res->dt_sample;
   double *Tth = s->output.full ? malloc(K * sizeof *Tth) : NULL;
+  if (s->output.full && !Tth) return dg_error_set(DG_EFAIL, "out of memory");
   res->theory_ok = Tth && !theory(s, res, Tth);
   res->tau_slow = 0, res->flagged = 0, res->selected = 0, res->devmax = 0, res->kdev = 0;
   for (int j = 0; j < K; j++) {
@@ -257,7 +258,7 @@ static int disk_setup(const struct dg_scene *s, struct dg_dsmc_result *res,
     return st ? st : dg_error_set(DG_EFAIL, "out of memory");
   }
   for (int j = 0; j < all.K; j++) {
-    /* as dg_dsmc_create counts them */
+    /* as dg_dsmc_new counts them */
     double nk = dg_dsmc_grains(N1, all.n[j], all.n[0]);
     keep[j] = nk >= s->dsmc.min_grains;
     K += keep[j];
@@ -325,7 +326,7 @@ int dg_dsmc_run(const struct dg_scene *s0, const struct dg_dsmc_run_opts *o,
   else eo.pair_counts = s->output.pair_counts;
   if (!st) st = limits_before(s);
   /* its refusals are of the grain counts N_k = floor(N1 n_k/n1) */
-  if (!st) st = dg_scene_blame(s, "dsmc.N1", dg_dsmc_create(&res->d, &res->mx, &res->r, &p, &eo));
+  if (!st) st = dg_scene_blame(s, "dsmc.N1", dg_dsmc_new(&res->d, &res->mx, &res->r, &p, &eo));
   if (!st && res->disk) st = dg_dsmc_stick_counts(res->d, res->disk->W);
   if (st) return st;
   struct dg_dsmc *d = res->d;

@@ -9,6 +9,11 @@
  * Errors. Functions return a DG_* status (0 = success). A failing function stores a message
  * with dg_error_set(); the command line prints dg_error_message() and exits with the status:
  * DG_EINPUT (2) bad input, DG_EFAIL (1) a run that failed. Nothing in the library calls exit().
+ * GSL's error handler is off from the start of any program linked with the library (error.c):
+ * GSL's failures come back as status codes, which the library turns into messages.
+ *
+ * Verbs. dg_X_create(struct dg_X *x, ...) fills a struct the caller holds, dg_X_new(struct
+ * dg_X **x, ...) allocates one; dg_X_free releases either. dg_X_open / dg_X_close: files.
  */
 #ifndef DUSTGAS_H
 #define DUSTGAS_H
@@ -60,6 +65,7 @@ int dg_number_parse(const char *text, double *v, char *why, size_t nwhy);
 #define DG_MAX_SPECIES 100000
 #define DG_MAX_RADII 256     /* radii of one radial profile (disk.radii_AU) */
 #define DG_MAX_JACOBIAN_BYTES 4e9  /* dense K x K Jacobians above this are refused */
+#define DG_OVERRIDES_MAX 16384      /* characters of a scene's overrides in all, NUL included */
 
 /* The values of each enum-valued key and their names in a scene, one list X(id, name) each:
  * the enum is made of its ids (DG_ENUM_ID), scene.c's table of names (and any other) of its
@@ -241,6 +247,8 @@ struct dg_scene {
   struct dg_disk_params disk;
   struct dg_material_params material;
   char resolved[16384];          /* the resolved scene as INI text, for output metadata */
+  char overrides[DG_OVERRIDES_MAX]; /* the overrides dg_scene_load applied, as given
+                                    ("section.key=value", tab-separated; "" for none) */
   int key_line[192];             /* where each key of the table got its value: > 0 the file
                                     line, -1 the command line, 0 the default */
 };
@@ -267,11 +275,13 @@ int dg_scene_blame(const struct dg_scene *s, const char *section_dot_key, int st
  * section.key: reason" for an unknown key or a bad value (dg_scene_failed_key names it). */
 int dg_scene_set(struct dg_scene *s, const char *section_dot_key, const char *value);
 
-/* Read `path`, apply `noverride` overrides "section.key=value", fill defaults and validate.
+/* Read `path`, apply `noverride` overrides "section.key=value" (kept as given in
+ * s->overrides, for the tables' preamble), fill defaults and validate.
  * On bad input returns DG_EINPUT with a message "file:line: section.key: reason". */
 int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *const *overrides);
 /* Set keys of a loaded scene again ("section.key=value" overrides; a key set so before takes
- * the new value) and redo dg_scene_load's cross-key checks, not its resolved text: a sweep
+ * the new value) and redo dg_scene_load's cross-key checks, not its resolved text nor
+ * s->overrides: a sweep
  * checks its points against one base scene this way. */
 int dg_scene_vary(struct dg_scene *s, int noverride, char *const *overrides);
 /* Print every known key with its default and meaning (for --help). */
@@ -359,23 +369,19 @@ double dg_cooling_Q(const struct dg_mixture *mx, const struct dg_restitution *r,
 /* ---- steady states (steady.c) ----------------------------------------------------------- */
 double dg_cubic_root(double b);          /* root in (0,1) of x^3 + b x^2 - b = 0, Eq. x */
 double dg_cubic_paper(double b);         /* the printed closed form, Eq. x2 (NaN b > 2.598) */
-struct dg_steady_result {
-  double b, B;           /* b = 2 gamma_01/xi_01 at equipartition; B = x^2 = T1/T_g */
-  double T1_cubic;       /* T_1 = B T_g from the cubic (constant eps; viscoelastic: b(T_g)) */
-  double T1_single;      /* T_1 from EqT1 with b = b(T_1) */
-  double *T;             /* full system: T_k, k = 1..K (NULL unless computed) */
-  int iterations;        /* Newton iterations of the full solve */
-  double residual;       /* max_k |F_k| / (2 gamma_k T_g + sum_i |Q_ki|) at the solution */
-};
 /* b at equipartition T_k = T1 (constant eps: independent of T1). */
 double dg_b_of_T1(const struct dg_mixture *mx, const struct dg_restitution *r, double T1);
+/* T_1 of Eq. EqT1 (b = b(T_1)) into *T1. */
 int dg_steady_single(const struct dg_mixture *mx, const struct dg_restitution *r, double *T1);
+/* The full system, Eq. Tsteady, by Newton's method: T_k into T[0..K-1], the iterations taken
+ * and the residual reached, max_k |F_k| / (2 gamma_k T_g) with F_k the right side of Eq. sys. */
 int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r,
                    const struct dg_steady_params *p, double *T, int *iterations,
                    double *residual);
 
 /* ---- transient (kinetics.c) ------------------------------------------------------------- */
-/* Right-hand side of Eq. sys, and its Jacobian J[k*K + i] = d(dT_k/dt)/dT_i (J may be NULL). */
+/* Right-hand side of Eq. sys, and its Jacobian J[k*K + i] = d(dT_k/dt)/dT_i (J may be NULL);
+ * allocates nothing. dTdt must not overlap T. */
 void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, const double *T,
                 double *dTdt, double *J);
 
@@ -426,7 +432,8 @@ void dg_atomic_abort(struct dg_atomic *a);
 /* Scalar lines of the TSV contract: "# name = value". */
 void dg_tsv_scalar(FILE *f, const char *name, double v);
 void dg_tsv_scalar_str(FILE *f, const char *name, const char *v);
-/* Header lines every table starts with: program, version, scene path, command. */
+/* Header lines every table starts with: program, version, command, scene path and the
+ * scene's command-line overrides ("none", or s->overrides). */
 void dg_tsv_preamble(FILE *f, const char *command, const struct dg_scene *s);
 
 /* HDF5 output, H5MD-style: observables/<name>/{time,value} with value[t][j] for the selected

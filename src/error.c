@@ -1,8 +1,13 @@
 /* error.c: the one error path (see dustgas.h). */
+#include <gsl/gsl_errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 
 #include "dustgas.h"
+
+/* GSL's default handler aborts the program on an error; the library reads GSL's status codes
+ * instead. Switched off once, when a program linked with the library starts (before main). */
+__attribute__((constructor)) static void gsl_errors_off(void) { gsl_set_error_handler_off(); }
 
 static _Thread_local char message[2048];
 

@@ -128,6 +128,7 @@ struct ctx {
   double *a, *sum;        /* T_k/m_k and sum_i Q_ki */
   double *ub, *xb;        /* a row's u = C_ki s2, and 1 + x (written as bits, below) */
   int *jb;                /* a row's table intervals (times 8: offsets into the table) */
+  double *fj;             /* jac's right-hand side, which it does not return (2K) */
   int sonine;             /* theory.closure = sonine: y = (T_k, a2_k), sonine.c's system */
 };
 
@@ -239,7 +240,8 @@ static void fast_rhs(const struct ctx *c, const double *T, double *f, double *J)
 }
 
 static void ctx_free(struct ctx *c) {
-  free(c->C), free(c->off), free(c->Cmax), free(c->a), free(c->sum), free(c->ub), free(c->xb), free(c->jb), free((void *)c->tab);
+  free(c->C), free(c->off), free(c->Cmax), free(c->a), free(c->sum), free(c->ub), free(c->xb);
+  free(c->jb), free(c->fj), free((void *)c->tab);
 }
 
 static int ctx_init(struct ctx *c, const struct dg_mixture *mx, const struct dg_restitution *r) {
@@ -248,8 +250,8 @@ static int ctx_init(struct ctx *c, const struct dg_mixture *mx, const struct dg_
   c->mx = mx, c->r = r;
   c->a = malloc(K * sizeof *c->a), c->sum = malloc(K * sizeof *c->sum);
   c->ub = malloc(K * sizeof *c->ub), c->xb = malloc(K * sizeof *c->xb);
-  c->jb = malloc(K * sizeof *c->jb);
-  if (!c->a || !c->sum || !c->ub || !c->xb || !c->jb) return DG_EFAIL;
+  c->jb = malloc(K * sizeof *c->jb), c->fj = malloc(2 * (size_t)K * sizeof *c->fj);
+  if (!c->a || !c->sum || !c->ub || !c->xb || !c->jb || !c->fj) return DG_EFAIL;
   if (!r->varies) return DG_OK;
   size_t np = (size_t)K * (K + 1) / 2;
   c->C = malloc(np * sizeof *c->C), c->off = malloc(K * sizeof *c->off);
@@ -298,11 +300,8 @@ static int jac(double t, const double y[], double *dfdy, double dfdt[], void *p)
   (void)t;
   const struct ctx *c = p;
   int n = c->mx->K * (c->sonine ? 2 : 1);
-  double *f = malloc(n * sizeof *f);
-  if (!f) return GSL_ENOMEM;
-  if (c->sonine) dg_sonine_rhs(c->mx, c->r->epsilon, y, f, dfdy);
-  else fast_rhs(c, y, f, dfdy);
-  free(f);
+  if (c->sonine) dg_sonine_rhs(c->mx, c->r->epsilon, y, c->fj, dfdy);
+  else fast_rhs(c, y, c->fj, dfdy);
   memset(dfdt, 0, n * sizeof *dfdt);
   return GSL_SUCCESS;
 }
@@ -380,7 +379,6 @@ int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r,
     ctx_free(&c), free(y), free(f);
     return dg_error_set(DG_EFAIL, "out of memory for %d species", K);
   }
-  gsl_set_error_handler_off();
   double tt = t[0], w0 = dg_wall_seconds(), wlast = w0;
   int st = DG_OK, j = 1;
   *nt_done = 1;

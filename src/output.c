@@ -116,6 +116,7 @@ void dg_tsv_preamble(FILE *f, const char *command, const struct dg_scene *s) {
   dg_tsv_scalar_str(f, "version", dg_version);
   dg_tsv_scalar_str(f, "command", command);
   dg_tsv_scalar_str(f, "scene", s->path);
+  dg_tsv_scalar_str(f, "overrides", s->overrides[0] ? s->overrides : "none");
 }
 
 /* ---- HDF5 ------------------------------------------------------------------------------- */

@@ -169,7 +169,7 @@ void dg_record_text_free(struct dg_record_text *t) {
 }
 
 /* The preamble dg_tsv_preamble writes: these names, in this order. */
-static const char *const preamble[] = {"program", "version", "command", "scene"};
+static const char *const preamble[] = {"program", "version", "command", "scene", "overrides"};
 #define NPREAMBLE (int)(sizeof preamble / sizeof preamble[0])
 
 /* "# name = value" split in place; 0 if the line is not of that form. */

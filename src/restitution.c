@@ -15,6 +15,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include <gsl/gsl_sf_gamma.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -201,10 +202,12 @@ static double eps_series(const struct dg_restitution *r, double s) {
 /* Series moments, exact for the 20-term eps: with <s^n> = G_n q^n, G_n = Gamma(2 + n/20),
  *   F_1 = 2 + sum_n h_n G_n q^n,  F_2 = 4 + sum_n (4 h_n + S_n) G_n q^n,
  * S_n = sum_{j+l=n} h_j h_l, n up to 40. This is Eq. xikvisc (B_n = G_n q^n / 2,
- * A_n = 4 h_n + S_n); the paper stops at n = 20, which drops terms O(q^22). */
+ * A_n = 4 h_n + S_n); the paper stops at n = 20, which drops terms O(q^22). The table is
+ * filled once per process (pthread_once: models may be created from several threads), by the
+ * first dg_restitution_create, and only read after. */
 static double series_G[41], series_S[41];
+static pthread_once_t series_once = PTHREAD_ONCE_INIT;
 static void series_init(void) {
-  if (series_G[0] != 0) return;
   for (int n = 0; n <= 40; n++) {
     double S = 0;
     for (int j = 1; j <= 20; j++)
@@ -270,7 +273,7 @@ static int exact_create(struct dg_restitution *r) {
 
 int dg_restitution_create(struct dg_restitution *r, const struct dg_collision_params *p) {
   memset(r, 0, sizeof *r);
-  series_init();
+  pthread_once(&series_once, series_init);
   r->s_valid = INFINITY;
   if (p->model == DG_EPS_CONSTANT) {
     r->name = "constant";

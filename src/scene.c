@@ -657,6 +657,17 @@ int dg_scene_set(struct dg_scene *s, const char *section_dot_key, const char *va
   return DG_OK;
 }
 
+/* Append override o to s->overrides (tab-separated), or refuse an overlong set. */
+static int record_override(struct dg_scene *s, const char *o) {
+  size_t n = strlen(s->overrides), lo = strlen(o);
+  if (n + (n > 0) + lo >= sizeof s->overrides)
+    return dg_error_set(DG_EINPUT, "command line: the overrides take more than %zu characters "
+                        "in all", sizeof s->overrides - 1);
+  if (n) s->overrides[n++] = '\t';
+  memcpy(s->overrides + n, o, lo + 1);
+  return DG_OK;
+}
+
 /* "section.key=value" overrides, as from the command line; again = 1: a key set this way
  * before takes the new value (dg_scene_vary). */
 static int set_overrides(struct dg_scene *s, int noverride, char *const *overrides, int again) {
@@ -672,6 +683,7 @@ static int set_overrides(struct dg_scene *s, int noverride, char *const *overrid
     if (k >= 0 && s->key_line[k] < 0) s->key_line[k] = 0;
     int st = dg_scene_set(s, key, eq + 1);
     if (st) return st;
+    if (!again && (st = record_override(s, o))) return st;
   }
   return DG_OK;
 }

@@ -1,19 +1,24 @@
-/* simd.h (private to src/): which vectorised forms of the hot loops (rng.c, dsmc_epoch.c,
- * dsmc_stage.c) are built, and the run-time choice between them.
+/* simd.h (private to src/): which vectorised forms of the hot loops are built, and the
+ * run-time choice between them.
  *
  * Two kinds of vectorised code:
  *  - loops written for the compiler's vectoriser (`#pragma omp simd`), each the body of an
  *    always-inline function `f_body`; DG_SIMD_FORMS compiles it twice, as f_v4 for x86-64-v4
  *    (AVX-512) and as f_base for the build's own target (the portable form), and
- *    DG_SIMD_CALL calls one of them;
- *  - hand-written AVX-512 intrinsics (rng.c: fill16; dsmc_stage.c: load16), under
- *    `#ifdef DG_AVX512`, each with a portable loop that does the same work.
+ *    DG_SIMD_CALL calls one of them. The DSMC's: rng.c (fill_loop, normals, maxwell),
+ *    dsmc_epoch.c (class_counts), dsmc_stage.c (stage_pass, draw_times, draw_pairs); the
+ *    theory's: kinetics.c (row_table, row_constant), sonine.c (row);
+ *  - hand-written AVX-512 intrinsics (rng.c: fill16; dsmc_stage.c: load16; dsmc_sample.c:
+ *    chunk_moments16), under `#ifdef DG_AVX512`, each with a portable loop that does the same
+ *    work.
  * Both are taken only when dg_simd_avx512() is 1: the CPU has x86-64-v4 (AVX-512F where
  * only the hand-written forms are built: clang) and dg_simd_portable(1) has not been called.
  * Builds for other CPUs or compilers, and the sanitizer build, have only the portable
  * forms.
  *
- * Bit-identity. The two forms of each loop do the same IEEE-754 float and integer operations
+ * Bit-identity, for the DSMC's loops. (The theory's rows sum doubles in a reduction that the
+ * vectoriser reorders, so that their two forms agree to rounding, not bit for bit.) The two
+ * forms of each of the DSMC's loops do the same IEEE-754 float and integer operations
  * in the same order (sums over lanes only of integers, maxima; no calls to libm), so a run
  * is the same bit for bit whichever is taken (test_dsmc.c: "portable = vectorised"), on the
  * condition that the compiler contracts no a * b + c into a fused multiply-add: x86-64-v4 has

@@ -8,7 +8,6 @@
  * w = sqrt(2 pi) n_i sigma_ki^2, s^2 = T_k/m_k + T_i/m_i, r = (T_k/m_k)/s^2,
  * beta = (1 + eps) m_i/(m_k + m_i), with the polynomials in r below; the gas adds
  * 2 gamma_k (T_g - T_k) to dT_k/dt and -4 gamma_k (T_g/T_k) A_k to dA_k/dt (exact). */
-#include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdlib.h>
@@ -181,7 +180,6 @@ int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_st
     st = dg_error_set(DG_EFAIL, "out of memory for the %d x %d Jacobian", n2, n2);
     goto done;
   }
-  gsl_set_error_handler_off();
   for (int k = 0; k < K; k++) y[K + k] = 0;
   dg_sonine_rhs(mx, eps, y, f, J);
   rn = resid(mx, y, f, sc);

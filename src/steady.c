@@ -83,7 +83,6 @@ static int no_drag(const struct dg_mixture *mx, int k) {
 
 int dg_steady_single(const struct dg_mixture *mx, const struct dg_restitution *r, double *T1) {
   struct single_ctx c = {mx, r};
-  gsl_set_error_handler_off();
   if (dg_restitution_elastic(r)) return *T1 = mx->T_g, DG_OK;
   if (!(mx->gamma[0] > 0 && isfinite(mx->gamma[0]))) return no_drag(mx, 0);
   double hi = -1e-300, lo = -1, phi_lo, phi_hi = single_phi(hi, &c);
@@ -169,7 +168,6 @@ int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r,
     }
     gsl_matrix_view A = gsl_matrix_view_array(J, K, K);
     int sign;
-    gsl_set_error_handler_off();
     if ((!chord && gsl_linalg_LU_decomp(&A.matrix, perm, &sign)) ||
         gsl_linalg_LU_solve(&A.matrix, perm, rhs, dy)) {
       st = dg_error_set(DG_EFAIL, "Newton: singular Jacobian at iteration %d", it);

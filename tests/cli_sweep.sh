@@ -192,7 +192,7 @@ for id in $(grep -v '^#\|^run_id' "$dir/work/tiny-mmsn/jobs.tsv" | cut -f1); do
   set -- $(grep "^$id" "$dir/work/tiny-mmsn/jobs.tsv" | cut -f4,5)
   OPENBLAS_NUM_THREADS=1 "$bin" steady "$dir/work/tiny-mmsn/base.ini" disk.r_AU="$1" disk.dust_to_gas="$2" > "$dir/cmd.tsv" 2>/dev/null
   cols=$(grep -v '^#' "$dir/cmd.tsv" | head -n 1 | tr '\t' ' ')
-  scal=$(sed -n 's/^# \([A-Za-z0-9_]*\) = .*/\1/p' "$dir/cmd.tsv" | grep -v '^program$\|^version$\|^command$\|^scene$\|wall' | tr '\n' ' ')
+  scal=$(sed -n 's/^# \([A-Za-z0-9_]*\) = .*/\1/p' "$dir/cmd.tsv" | grep -v '^program$\|^version$\|^command$\|^scene$\|^overrides$\|wall' | tr '\n' ' ')
   # each scalar, as printed, on every row of the point; the table rows as printed
   want=$(grep -v '^#' "$dir/cmd.tsv" | tail -n +2 | while read -r row; do
     for v in $scal; do printf '%s\t' "$(sed -n "s/^# $v = //p" "$dir/cmd.tsv")"; done; printf '%s\n' "$row"; done)

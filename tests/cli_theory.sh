@@ -84,6 +84,9 @@ T_g = 1" gas.T_g=abc
 reject "unknown override" "command line: gas.Tg: unknown key" "$B
 [gas]
 T_g = 1" gas.Tg=1
+reject "overrides beyond their record" "command line: the overrides take more than 16383 characters" "$B
+[gas]
+T_g = 1" gas.T_g=1.$(printf '%016400d' 0)
 reject "unknown stepper" "evolve.stepper: unknown stepper 'euler'" "$B
 [gas]
 T_g = 1
@@ -130,6 +133,14 @@ if [ $rc -eq 0 ] && command -v h5dump >/dev/null; then
   ver=$(h5dump -a /version "$dir/ev.h5" | grep -c 'dustgas\|[0-9a-f]\{7\}')
   printf '%s' "$dims" | grep -q '( 5, 12 )' && [ "$ver" -ge 1 ] && pass "evolve HDF5 value[5][12] with version" || fail "evolve HDF5" "$dims"
 else fail "evolve HDF5" "rc=$rc"; fi
+# provenance: the preamble names the command-line overrides as given, tab-separated, and
+# "none" without any (steady, evolve and eps go through the same preamble)
+o1=$("$bin" steady "$good" collisions.epsilon=0.9 'output.species=1-3,5' | sed -n 's/^# overrides = //p')
+o2=$("$bin" evolve "$good" evolve.samples=3 | sed -n 's/^# overrides = //p')
+o3=$("$bin" eps "$good" collisions.akappa=0.2 | sed -n 's/^# overrides = //p')
+[ "$o1" = "$(printf 'collisions.epsilon=0.9\toutput.species=1-3,5')" ] && [ "$o2" = evolve.samples=3 ] &&
+  [ "$o3" = collisions.akappa=0.2 ] && [ "$("$bin" steady "$good" | sed -n 's/^# overrides = //p')" = none ] &&
+  pass "the TSV preamble records the overrides" || fail "overrides line" "'$o1' '$o2' '$o3'"
 # theory.closure = sonine: steady adds a2 and T_k_maxwell (the default closure's T_k, bit
 # for bit), evolve adds a2_k columns and the HDF5 observable a2
 out=$("$bin" steady "$good" theory.closure=sonine); rc=$?

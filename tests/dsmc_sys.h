@@ -26,7 +26,7 @@ static int sys_make(struct sys *y, const struct dg_dsmc_opts *o, ...) {
   if (dg_scene_load(&y->s, "scenes/dsmc-fig1.ini", n, ov) ||
       dg_mixture_create(&y->mx, &y->s.mixture, &y->s.gas) ||
       dg_restitution_create(&y->r, &y->s.collisions) ||
-      dg_dsmc_create(&y->d, &y->mx, &y->r, &y->s.dsmc, o)) {
+      dg_dsmc_new(&y->d, &y->mx, &y->r, &y->s.dsmc, o)) {
     printf("FAIL setup: %s\n", dg_error_message());
     check_failures++;
     return 1;

@@ -49,7 +49,8 @@ static void test_record(void) {
   char line[64][256], *lp[64];
   long n = read_lines(f, line);
   fclose(f);
-  int preamble = !strcmp(line[0], "# program = dustgas") && !strcmp(line[3], "# scene = x.ini");
+  int preamble = !strcmp(line[0], "# program = dustgas") && !strcmp(line[3], "# scene = x.ini") &&
+                 !strcmp(line[4], "# overrides = none");
   char copy[64][256];
   memcpy(copy, line, sizeof copy); /* dg_record_parse splits the lines in place */
   for (long i = 0; i < n; i++) lp[i] = line[i];
@@ -67,7 +68,7 @@ static void test_record(void) {
   CHECK(ok, "record scalars read back as written, numbers to the last bit",
         "write %d parse %d, %d scalars, a = %s", st, pt, t.nscalar, t.nscalar ? t.value[0] : "");
   CHECK(!pt && !strcmp(t.header, "k\tT_k_err") && !strcmp(t.first, "1\t0.123") &&
-            !strcmp(t.last, "3\t1e-07") && preamble && n == 4 + 5 + 1 + 3,
+            !strcmp(t.last, "3\t1e-07") && preamble && n == 5 + 5 + 1 + 3,
         "record table: header, first and last rows in their formats",
         "header '%s' first '%s' last '%s', %ld lines", pt ? "" : t.header,
         pt ? "" : t.first, pt ? "" : t.last, n);

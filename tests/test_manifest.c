@@ -128,7 +128,8 @@ static void test_job_table(void) {
   int d0 = dg_sweep_point_done(pp, j.run_id[0]);
   char full[256];
   snprintf(full, sizeof full, "# program = dustgas\n# version = v\n# command = estimate\n"
-           "# scene = s.ini\n# b = 1\n# point_status = 0\n# point_done = %s\n", j.run_id[0]);
+           "# scene = s.ini\n# overrides = none\n# b = 1\n# point_status = 0\n"
+           "# point_done = %s\n", j.run_id[0]);
   write_file(pp, full);
   int d1 = dg_sweep_point_done(pp, j.run_id[0]);
   int d2 = dg_sweep_point_done(pp, j.run_id[1]);
@@ -174,7 +175,7 @@ static void test_collect(void) {
   for (long p = 0; p < j.n; p++) {
     dg_sweep_point_path(pp, sizeof pp, work, j.run_id[p]);
     snprintf(text, sizeof text, "# program = dustgas\n# version = v\n# command = estimate\n"
-             "# scene = s.ini\n# b = %ld.5\n# word = w%ld\nk\tx\n1\t2\n"
+             "# scene = s.ini\n# overrides = none\n# b = %ld.5\n# word = w%ld\nk\tx\n1\t2\n"
              "# point_status = %d\n# point_done = %s\n", p, p, p == 4, j.run_id[p]);
     write_file(pp, text);
   }

@@ -24,7 +24,7 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
                 "dsmc.threads=1"};
   if (dg_scene_load(&s, "scenes/dsmc-fig1.ini", 5, ov) ||
       dg_mixture_create(&mx, &s.mixture, &s.gas) || dg_restitution_create(&r, &s.collisions) ||
-      dg_dsmc_create(&d, &mx, &r, &s.dsmc, NULL)) {
+      dg_dsmc_new(&d, &mx, &r, &s.dsmc, NULL)) {
     fprintf(stderr, "fuzz_checkpoint: %s (run from the repository root)\n", dg_error_message());
     abort();
   }
