@@ -16,7 +16,6 @@
  * R = m_eff s2/T_k, exactly as printed (the general form is right; its equal-temperature
  * reduction is corrected in docs/corrections.md §3). */
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "cooling_pair.h"

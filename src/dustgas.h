@@ -450,7 +450,7 @@ int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *ti
 int dg_h5_close(struct dg_h5 *h, int commit);
 /* A file with only the program and version attributes (dg_h5_open adds command and scene),
  * and 1-D datasets at `path` ("columns/T_g_K"; groups are created as needed). */
-int dg_h5_create(struct dg_h5 **h, const char *path);
+int dg_h5_open_bare(struct dg_h5 **h, const char *path);
 int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v);
 int dg_h5_column_string(struct dg_h5 *h, const char *path, long n, char *const *v);
 /* A rows x cols dataset v[r * cols + c] at `path`, with `units` (NULL: from the name's

@@ -140,7 +140,7 @@ static int attr_string(hid_t loc, const char *name, const char *v) {
 
 int dg_h5_open(struct dg_h5 **hp, const char *path, const char *command,
                const struct dg_scene *s) {
-  int st = dg_h5_create(hp, path);
+  int st = dg_h5_open_bare(hp, path);
   if (!st) st = attr_string((*hp)->file, "command", command);
   if (!st) st = attr_string((*hp)->file, "scene", s->resolved);
   if (!st) st = attr_string((*hp)->file, "scene_path", s->path);
@@ -148,7 +148,7 @@ int dg_h5_open(struct dg_h5 **hp, const char *path, const char *command,
   return st;
 }
 
-int dg_h5_create(struct dg_h5 **hp, const char *path) {
+int dg_h5_open_bare(struct dg_h5 **hp, const char *path) {
   *hp = NULL;
   struct dg_h5 *h = calloc(1, sizeof *h);
   if (!h) return dg_error_set(DG_EFAIL, "out of memory");

@@ -912,7 +912,7 @@ static int all_numeric(long n, char *const *v, double *out) {
 static int write_h5(const char *path, const struct dg_jobs *j, long nrow, int ncol,
                     char **names, char **cells /* [r * ncol + c] */) {
   struct dg_h5 *h;
-  int st = dg_h5_create(&h, path);
+  int st = dg_h5_open_bare(&h, path);
   if (st) return st;
   if (!st) st = dg_h5_attr_string(h, "name", j->name);
   if (!st) st = dg_h5_attr_string(h, "engine", j->engine);
