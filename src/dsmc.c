@@ -179,7 +179,9 @@ static int chunks_build(struct dg_dsmc *d) {
 }
 
 /* the 1e-12 guards against n_k = k^-3 rounding just below an integer */
-double dg_dsmc_grains(double N1, double n_k, double n_1) { return floor(N1 * n_k / n_1 * (1 + 1e-12)); }
+double dg_dsmc_grains(double N1, double n_k, double n_1) {
+  return floor(N1 * n_k / n_1 * (1 + 1e-12));
+}
 
 int dg_dsmc_new(struct dg_dsmc **dp, const struct dg_mixture *mx, const struct dg_restitution *r,
                 const struct dg_dsmc_params *p, const struct dg_dsmc_opts *o) {

@@ -154,11 +154,11 @@ struct dg_dsmc {
                             [K^2 + i K + k] those of them with m_eff (g.e)^2/2 < W_ad */
 };
 
-/* Allocate and build the system (*d; free it with dg_dsmc_free): species from `mx`, restitution `r` (kept by pointer: it must outlive the
- * run; its akappa gives the viscoelastic pair constants), [dsmc] parameters `p`, switches `o` (NULL:
- * defaults), and draw the initial Maxwellian at p->T0 (mean velocity of each species removed
- * and its temperature set to T0 exactly, for N_k >= 2). Returns DG_OK or DG_EINPUT / DG_EFAIL
- * with the message set; on success free with dg_dsmc_free. */
+/* Allocate and build the system (*d): species from `mx`, restitution `r` (kept by pointer: it
+ * must outlive the run; its akappa gives the viscoelastic pair constants), [dsmc] parameters
+ * `p`, switches `o` (NULL: defaults), and draw the initial Maxwellian at p->T0 (mean velocity
+ * of each species removed and its temperature set to T0 exactly, for N_k >= 2). Returns DG_OK
+ * or DG_EINPUT / DG_EFAIL with the message set; on success free with dg_dsmc_free. */
 int dg_dsmc_new(struct dg_dsmc **d, const struct dg_mixture *mx, const struct dg_restitution *r,
                 const struct dg_dsmc_params *p, const struct dg_dsmc_opts *o);
 void dg_dsmc_free(struct dg_dsmc *d);
