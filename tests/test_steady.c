@@ -2,6 +2,7 @@
  * Tolerances: the Newton solve is asked for a residual of 1e-12 (steady.tol); agreements
  * between two solvers of the same equation are then held to 1e-10 relative (the residual
  * times the condition number, O(10) here). */
+#include <gsl/gsl_linalg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -42,7 +43,22 @@ static struct solved solve(const struct dg_scene *s) {
   return o;
 }
 
+/* GSL reports by status in a program linked with the library (error.c switches its aborting
+ * handler off at start; this program never touches the handler): the LU solve of a singular
+ * matrix, which the Newton solves meet, returns an error instead of aborting. */
+static void test_gsl_status(void) {
+  double a[4] = {1, 2, 2, 4};
+  gsl_matrix_view A = gsl_matrix_view_array(a, 2, 2);
+  gsl_permutation *p = gsl_permutation_alloc(2);
+  gsl_vector *b = gsl_vector_calloc(2), *x = gsl_vector_calloc(2);
+  int sign, st = gsl_linalg_LU_decomp(&A.matrix, p, &sign);
+  if (!st) st = gsl_linalg_LU_solve(&A.matrix, p, b, x);
+  CHECK(st != 0, "GSL's singular LU solve returns a status, without aborting", "status %d", st);
+  gsl_permutation_free(p), gsl_vector_free(b), gsl_vector_free(x);
+}
+
 int main(void) {
+  test_gsl_status();
   /* eps = 1: T_k = T_g for every solver */
   struct dg_scene s = base(40, DG_EPS_CONSTANT, 1.0, 0, 0);
   struct solved o = solve(&s);
