@@ -281,8 +281,7 @@ int dg_scene_set(struct dg_scene *s, const char *section_dot_key, const char *va
 int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *const *overrides);
 /* Set keys of a loaded scene again ("section.key=value" overrides; a key set so before takes
  * the new value) and redo dg_scene_load's cross-key checks, not its resolved text nor
- * s->overrides: a sweep
- * checks its points against one base scene this way. */
+ * s->overrides: a sweep checks its points against one base scene this way. */
 int dg_scene_vary(struct dg_scene *s, int noverride, char *const *overrides);
 /* Print every known key with its default and meaning (for --help). */
 void dg_scene_print_keys(FILE *f, const char *sections);
