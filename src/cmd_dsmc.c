@@ -112,6 +112,8 @@ static int write_h5(const char *path, const struct dg_scene *s, const struct dg_
       te *= tu;
       static const char *const si_n[] = {"s", "1 (collisions)"};
       st = dg_h5_observable(h, "collisions_by_pair", 1, &te, np, code, cnt, dd ? si_n : NULL);
+    } else {
+      st = dg_error_set(DG_EFAIL, "out of memory");
     }
     free(code), free(cnt);
   }
@@ -143,9 +145,8 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
 #define TIME(name, v) dg_record_num(f, dd ? name "_s" : name, (v) * tu)
   dg_record_num(f, "seed", (double)s->dsmc.seed);
   dg_record_num(f, "threads", d->threads);
-  dg_record_text(f, "thermostat", d->thermostat == DG_THERMO_EXACT   ? "exact"
-                                  : d->thermostat == DG_THERMO_PAPER ? "paper"
-                                                                     : "gaussian");
+  static const char *const thermostat[] = {DG_THERMOSTATS(DG_ENUM_NAME)};
+  dg_record_text(f, "thermostat", thermostat[d->thermostat]);
   dg_record_num(f, "N", (double)d->N);
   dg_record_num(f, "K", d->K);
   if (dd) {
@@ -331,7 +332,10 @@ int dg_cmd_dsmc(int argc, char **argv) {
       return DG_EINPUT;
     }
   struct dg_scene *s = malloc(sizeof *s);
-  if (!s) return DG_EFAIL;
+  if (!s) {
+    fprintf(stderr, "dustgas: dsmc: out of memory\n");
+    return DG_EFAIL;
+  }
   int st = dg_args_scene(&a, s);
   if (st) {
     free(s);

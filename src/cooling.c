@@ -16,7 +16,6 @@
  * R = m_eff s2/T_k, exactly as printed (the general form is right; its equal-temperature
  * reduction is corrected in docs/corrections.md §3). */
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "cooling_pair.h"
@@ -34,7 +33,7 @@ static inline double pair_Q(const struct dg_restitution *r, double pre, double m
     q = sak > 0 ? sak * exp(0.05 * log(G * 2 * s2)) : 0;
     r->moments(r, q, F, dF);
   } else { /* constant eps: no call in the inner loop */
-    F[0] = 1 + r->epsilon, F[1] = F[0] * F[0], dF[0] = dF[1] = 0;
+    dg_restitution_constant_F(r, F), dF[0] = dF[1] = 0;
   }
   double Q = pre * s * (Tk * F[0] - 0.5 * meff * s2 * F[1]);
   if (dQk) {
@@ -67,14 +66,15 @@ double dg_cooling_Q(const struct dg_mixture *mx, const struct dg_restitution *r,
 void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, const double *T,
                 double *dTdt, double *J) {
   int K = mx->K;
-  double sak = sqrt(r->akappa), *w = malloc(2 * (size_t)K * sizeof *w);
-  double *a = w, *sum = w + K;
-  for (int k = 0; k < K; k++) a[k] = T[k] / mx->m[k], sum[k] = 0;
+  double sak = sqrt(r->akappa), *sum = dTdt; /* sum_i Q_ki, in place */
+  for (int k = 0; k < K; k++) sum[k] = 0;
   if (J) memset(J, 0, (size_t)K * K * sizeof *J);
-  double F[2] = {1 + r->epsilon, (1 + r->epsilon) * (1 + r->epsilon)}, dF[2] = {0, 0};
+  double F[2] = {0, 0}, dF[2] = {0, 0};
+  if (!r->varies) dg_restitution_constant_F(r, F);
   for (int k = 0; k < K; k++) {
+    double ak = T[k] / mx->m[k];
     for (int i = k; i < K; i++) {
-      double s2 = a[k] + a[i], s = sqrt(s2), q = 0;
+      double s2 = ak + T[i] / mx->m[i], s = sqrt(s2), q = 0;
       if (r->varies) {
         q = sak > 0 ? sak * exp(0.05 * log(dg_mixture_pair_G(mx, k, i) * 2 * s2)) : 0;
         r->moments(r, q, F, dF);
@@ -86,5 +86,4 @@ void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, con
     dTdt[k] = -sum[k] + 2 * mx->gamma[k] * (mx->T_g - T[k]);
     if (J) J[(size_t)k * K + k] -= 2 * mx->gamma[k];
   }
-  free(w);
 }

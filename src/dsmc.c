@@ -63,13 +63,13 @@ static void *big_alloc(size_t size) {
  * drawn INIT_BATCH grains at a time by dg_maxwell_fill, the grains it leaves by
  * dg_maxwell_one itself); then, per species with N_k >= 2, the mean removed and the
  * temperature scaled to T0 exactly. Two passes over the fixed chunks (sums per chunk, then
- * per species in chunk order: deterministic). */
-static void init_velocities(struct dg_dsmc *d, double T0) {
+ * per species in chunk order: deterministic). DG_EFAIL without memory for the sums. */
+static int init_velocities(struct dg_dsmc *d, double T0) {
   struct dg_rng rng = rng_of(d);
   double *cs = calloc(d->nchunk * 4, sizeof *cs), *sp = calloc((size_t)d->K * 5, sizeof *sp);
-  if (!cs || !sp) { /* no memory for the correction: keep the raw Maxwellian */
+  if (!cs || !sp) {
     free(cs), free(sp);
-    cs = sp = NULL;
+    return dg_error_set(DG_EFAIL, "dsmc: out of memory for the initial velocities");
   }
 #pragma omp parallel for schedule(dynamic, 4) num_threads(d->threads)
   for (uint64_t ch = 0; ch < d->nchunk; ch++) {
@@ -93,9 +93,8 @@ static void init_velocities(struct dg_dsmc *d, double T0) {
         s2 += u[2], s3 += (double)u[2] * u[2];
       }
     }
-    if (cs) cs[4 * ch] = s0, cs[4 * ch + 1] = s1, cs[4 * ch + 2] = s2, cs[4 * ch + 3] = s3;
+    cs[4 * ch] = s0, cs[4 * ch + 1] = s1, cs[4 * ch + 2] = s2, cs[4 * ch + 3] = s3;
   }
-  if (!cs) return;
   for (uint64_t ch = 0; ch < d->nchunk; ch++)
     for (int c = 0; c < 4; c++) sp[5 * d->ch_sp[ch] + c] += cs[4 * ch + c];
   for (int j = 0; j < d->K; j++) {
@@ -115,6 +114,7 @@ static void init_velocities(struct dg_dsmc *d, double T0) {
       for (int c = 0; c < 3; c++) d->g[a].v[c] = (float)((d->g[a].v[c] - x[c]) * x[4]);
   }
   free(cs), free(sp);
+  return DG_OK;
 }
 
 /* The most grains of one species in one sub-system (capP, before the tables exist). */
@@ -178,20 +178,23 @@ static int chunks_build(struct dg_dsmc *d) {
   return DG_OK;
 }
 
-int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
-                   const struct dg_restitution *r, const struct dg_dsmc_params *p,
-                   const struct dg_dsmc_opts *o) {
+/* the 1e-12 guards against n_k = k^-3 rounding just below an integer */
+double dg_dsmc_grains(double N1, double n_k, double n_1) {
+  return floor(N1 * n_k / n_1 * (1 + 1e-12));
+}
+
+int dg_dsmc_new(struct dg_dsmc **dp, const struct dg_mixture *mx, const struct dg_restitution *r,
+                const struct dg_dsmc_params *p, const struct dg_dsmc_opts *o) {
   *dp = NULL;
   struct dg_dsmc *d = calloc(1, sizeof *d);
   if (!d) return dg_error_set(DG_EFAIL, "dsmc: out of memory");
   if (o) d->opt = *o;
 
   double n1 = mx->n[0];
-  /* N_k = floor(N1 n_k / n1); the 1e-12 guards against n_k = k^-3 rounding just below. */
   int K = 0;
   uint64_t N = 0;
   for (int j = 0; j < mx->K; j++) {
-    double nk = floor(p->N1 * mx->n[j] / n1 * (1 + 1e-12));
+    double nk = dg_dsmc_grains(p->N1, mx->n[j], n1);
     if (!(nk < UINT32_MAX)) { /* also before the cast, which would overflow */
       free(d);
       return dg_error_set(DG_EINPUT, "species %d: N_k = N1 n_k/n1 = %g grains; at most 2^32 - 2 "
@@ -223,8 +226,6 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   dg_rng_init(&d->rng, d->seed);
   d->threads = p->threads < 1 ? 1 : p->threads > P ? P : p->threads;
   d->r = r;
-  d->eps_const = !r->varies;
-  d->epsilon = r->epsilon;
   int fail = 0;
   d->off = xcalloc(K, 8, &fail), d->cnt = xcalloc(K, 8, &fail);
   d->m = xcalloc(K, 8, &fail), d->sigma = xcalloc(K, 8, &fail), d->gamma = xcalloc(K, 8, &fail);
@@ -232,7 +233,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   d->coll_species = xcalloc(K, 8, &fail);
   if (d->opt.pair_counts) d->coll_pairs = xcalloc((size_t)K * K, 8, &fail);
   d->g = fail ? NULL : big_alloc(N * sizeof *d->g);
-  if (!d->eps_const) d->sqrt_akappa = xcalloc((size_t)K * K, 4, &fail);
+  if (r->varies) d->sqrt_akappa = xcalloc((size_t)K * K, 4, &fail);
   if (fail || !d->g) {
     dg_dsmc_free(d);
     return dg_error_set(DG_EFAIL, "dsmc: out of memory for %llu grains (%.2f GB)",
@@ -240,7 +241,7 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   }
   uint64_t off = 0;
   for (int j = 0; j < K; j++) {
-    d->cnt[j] = (uint64_t)floor(p->N1 * mx->n[j] / n1 * (1 + 1e-12));
+    d->cnt[j] = (uint64_t)dg_dsmc_grains(p->N1, mx->n[j], n1);
     d->off[j] = off;
     off += d->cnt[j];
     d->m[j] = mx->m[j], d->sigma[j] = mx->sigma[j];
@@ -260,11 +261,11 @@ int dg_dsmc_create(struct dg_dsmc **dp, const struct dg_mixture *mx,
   int st = threads_alloc(d);
   if (!st) st = chunks_build(d);
   if (!st) st = dg_dsmc_subs_build(d);
+  if (!st) st = init_velocities(d, p->T0);
   if (st) {
     dg_dsmc_free(d);
     return st;
   }
-  init_velocities(d, p->T0);
   dg_dsmc_epoch_start(d, 0);
   *dp = d;
   return DG_OK;

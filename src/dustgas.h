@@ -10,6 +10,11 @@
  * Errors. Functions return a DG_* status (0 = success). A failing function stores a message
  * with dg_error_set(); the command line prints dg_error_message() and exits with the status:
  * DG_EINPUT (2) bad input, DG_EFAIL (1) a run that failed. Nothing in the library calls exit().
+ * GSL's error handler is off from the start of any program linked with the library (error.c):
+ * GSL's failures come back as status codes, which the library turns into messages.
+ *
+ * Verbs. dg_X_create(struct dg_X *x, ...) fills a struct the caller holds, dg_X_new(struct
+ * dg_X **x, ...) allocates one; dg_X_free releases either. dg_X_open / dg_X_close: files.
  */
 #ifndef DUSTGAS_H
 #define DUSTGAS_H
@@ -29,6 +34,10 @@ const char *dg_error_message(void);
 /* The program version: the commit (`git describe --always`), "-dirty" when the sources
  * (src/, Makefile) differ from it, and "sources N", a checksum of the sources (Makefile). */
 extern const char dg_version[];
+
+/* Seconds on a monotonic clock from an arbitrary origin (wall.c): differences of two calls
+ * time a run (progress reports, the wall_s columns). */
+double dg_wall_seconds(void);
 
 /* ---- text inputs (lex.c; the grammar is docs/input.md) ---------------------------------- */
 #define DG_LINE_MAX 1048576  /* characters in a line of a scene, manifest or list file */
@@ -57,14 +66,38 @@ int dg_number_parse(const char *text, double *v, char *why, size_t nwhy);
 #define DG_MAX_SPECIES 100000
 #define DG_MAX_RADII 256     /* radii of one radial profile (disk.radii_AU) */
 #define DG_MAX_JACOBIAN_BYTES 4e9  /* dense K x K Jacobians above this are refused */
+#define DG_OVERRIDES_MAX 16384      /* characters of a scene's overrides in all, NUL included */
 
-enum dg_distribution { DG_DIST_POWER, DG_DIST_FLAT, DG_DIST_LIST, DG_DIST_SIZE_POWER,
-                       DG_DIST_SIZE_LIST, DG_DIST_MASS_GRID };
-enum dg_list_size { DG_LIST_DIAMETER, DG_LIST_RADIUS, DG_LIST_MASS };
-enum dg_eps_model { DG_EPS_CONSTANT, DG_EPS_VISCOELASTIC };
-enum dg_visco_form { DG_VISCO_SERIES, DG_VISCO_EXACT };
-enum dg_thermostat { DG_THERMO_EXACT, DG_THERMO_PAPER, DG_THERMO_GAUSSIAN };
-enum dg_spacing { DG_SPACING_LINEAR, DG_SPACING_LOG };
+/* The values of each enum-valued key and their names in a scene, one list X(id, name) each:
+ * the enum is made of its ids (DG_ENUM_ID), scene.c's table of names (and any other) of its
+ * names (DG_ENUM_NAME), so that a value and its name cannot drift apart. */
+#define DG_ENUM_ID(id, name) id,
+#define DG_ENUM_NAME(id, name) name,
+#define DG_DISTRIBUTIONS(X)                                                                    \
+  X(DG_DIST_POWER, "power") X(DG_DIST_FLAT, "flat") X(DG_DIST_LIST, "list")                   \
+  X(DG_DIST_SIZE_POWER, "size_power") X(DG_DIST_SIZE_LIST, "size_list")                       \
+  X(DG_DIST_MASS_GRID, "mass_grid")
+#define DG_LIST_SIZES(X) \
+  X(DG_LIST_DIAMETER, "diameter") X(DG_LIST_RADIUS, "radius") X(DG_LIST_MASS, "mass")
+#define DG_EPS_MODELS(X) X(DG_EPS_CONSTANT, "constant") X(DG_EPS_VISCOELASTIC, "viscoelastic")
+#define DG_VISCO_FORMS(X) X(DG_VISCO_SERIES, "series") X(DG_VISCO_EXACT, "exact")
+#define DG_THERMOSTATS(X) \
+  X(DG_THERMO_EXACT, "exact") X(DG_THERMO_PAPER, "paper") X(DG_THERMO_GAUSSIAN, "gaussian")
+#define DG_SPACINGS(X) X(DG_SPACING_LINEAR, "linear") X(DG_SPACING_LOG, "log")
+#define DG_CLOSURES(X) X(DG_CLOSURE_MAXWELL, "maxwell") X(DG_CLOSURE_SONINE, "sonine")
+#define DG_PRESETS(X) \
+  X(DG_PRESET_PAPER, "paper") X(DG_PRESET_SILICA, "silica") X(DG_PRESET_WATER_ICE, "water_ice")
+#define DG_ADHESIONS(X)                                                                        \
+  X(DG_ADH_PAPER, "paper") X(DG_ADH_CHOKSHI, "chokshi") X(DG_ADH_THORNTON_NING, "thornton_ning")
+enum dg_distribution { DG_DISTRIBUTIONS(DG_ENUM_ID) };
+enum dg_list_size { DG_LIST_SIZES(DG_ENUM_ID) };
+enum dg_eps_model { DG_EPS_MODELS(DG_ENUM_ID) };
+enum dg_visco_form { DG_VISCO_FORMS(DG_ENUM_ID) };
+enum dg_thermostat { DG_THERMOSTATS(DG_ENUM_ID) };
+enum dg_spacing { DG_SPACINGS(DG_ENUM_ID) };
+enum dg_closure { DG_CLOSURES(DG_ENUM_ID) };
+enum dg_preset { DG_PRESETS(DG_ENUM_ID) };
+enum dg_adhesion { DG_ADHESIONS(DG_ENUM_ID) };
 
 /* What a run computes: [output] keys. Nothing that is not asked for is computed. */
 struct dg_output_params {
@@ -127,7 +160,6 @@ struct dg_steady_params {
 };
 
 /* [theory] The closure of the kinetic theory. */
-enum dg_closure { DG_CLOSURE_MAXWELL, DG_CLOSURE_SONINE };
 struct dg_theory_params {
   int closure;           /* maxwell (the paper) | sonine (T_k and a2_k, constant eps) */
 };
@@ -197,8 +229,6 @@ struct dg_material_params {
   int adhesion;          /* dg_adhesion: the threshold energy of sticking (sticking.h) */
   double W_ad_scale;     /* a plain factor on that energy (default 1) */
 };
-enum dg_preset { DG_PRESET_PAPER, DG_PRESET_SILICA, DG_PRESET_WATER_ICE };
-enum dg_adhesion { DG_ADH_PAPER, DG_ADH_CHOKSHI, DG_ADH_THORNTON_NING };
 struct dg_scene;
 /* Give the [material] keys that the scene did not give the values of its preset
  * (sticking.c, docs/estimate.md); called once by dg_scene_load. */
@@ -218,6 +248,8 @@ struct dg_scene {
   struct dg_disk_params disk;
   struct dg_material_params material;
   char resolved[16384];          /* the resolved scene as INI text, for output metadata */
+  char overrides[DG_OVERRIDES_MAX]; /* the overrides dg_scene_load applied, as given
+                                    ("section.key=value", tab-separated; "" for none) */
   int key_line[192];             /* where each key of the table got its value: > 0 the file
                                     line, -1 the command line, 0 the default */
 };
@@ -244,7 +276,8 @@ int dg_scene_blame(const struct dg_scene *s, const char *section_dot_key, int st
  * section.key: reason" for an unknown key or a bad value (dg_scene_failed_key names it). */
 int dg_scene_set(struct dg_scene *s, const char *section_dot_key, const char *value);
 
-/* Read `path`, apply `noverride` overrides "section.key=value", fill defaults and validate.
+/* Read `path`, apply `noverride` overrides "section.key=value" (kept as given in
+ * s->overrides, for the tables' preamble), fill defaults and validate.
  * On bad input returns DG_EINPUT with a message "file:line: section.key: reason". */
 int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *const *overrides);
 /* Every key at its default, nothing read: a scene to set keys on with dg_scene_vary (the
@@ -252,8 +285,8 @@ int dg_scene_load(struct dg_scene *s, const char *path, int noverride, char *con
  * list paths. */
 int dg_scene_defaults(struct dg_scene *s, const char *path);
 /* Set keys of a loaded scene again ("section.key=value" overrides; a key set so before takes
- * the new value) and redo dg_scene_load's cross-key checks, not its resolved text: a sweep
- * checks its points against one base scene this way. */
+ * the new value) and redo dg_scene_load's cross-key checks, not its resolved text nor
+ * s->overrides: a sweep checks its points against one base scene this way. */
 int dg_scene_vary(struct dg_scene *s, int noverride, char *const *overrides);
 /* Print every known key with its default and meaning (for --help). */
 void dg_scene_print_keys(FILE *f, const char *sections);
@@ -318,6 +351,15 @@ static inline double dg_restitution_eps_clamped(const struct dg_restitution *r, 
   double eps = r->eps(r, s);
   return eps < 0 ? 0 : eps > 1 ? 1 : eps;
 }
+/* The moments of a constant model, F_1 = 1 + eps and F_2 = (1 + eps)^2 (what r->moments gives
+ * at every q), for the loops that skip the call when !r->varies. */
+static inline void dg_restitution_constant_F(const struct dg_restitution *r, double F[2]) {
+  F[0] = 1 + r->epsilon, F[1] = F[0] * F[0];
+}
+/* Elastic grains, which do not cool: eps = 1, or viscoelastic with akappa = 0. */
+static inline int dg_restitution_elastic(const struct dg_restitution *r) {
+  return r->varies ? r->akappa == 0 : r->epsilon == 1;
+}
 /* A kappa_ki^(2/5) = akappa (kappa_ki/kappa_11)^(2/5) = akappa G^(1/10) for species indices
  * a, b of the mixture (Eq. kappa corrected, docs/corrections.md §2). */
 double dg_akappa_pair(const struct dg_mixture *mx, double akappa, int a, int b);
@@ -335,23 +377,19 @@ double dg_cooling_Q(const struct dg_mixture *mx, const struct dg_restitution *r,
 /* ---- steady states (steady.c) ----------------------------------------------------------- */
 double dg_cubic_root(double b);          /* root in (0,1) of x^3 + b x^2 - b = 0, Eq. x */
 double dg_cubic_paper(double b);         /* the printed closed form, Eq. x2 (NaN b > 2.598) */
-struct dg_steady_result {
-  double b, B;           /* b = 2 gamma_01/xi_01 at equipartition; B = x^2 = T1/T_g */
-  double T1_cubic;       /* T_1 = B T_g from the cubic (constant eps; viscoelastic: b(T_g)) */
-  double T1_single;      /* T_1 from EqT1 with b = b(T_1) */
-  double *T;             /* full system: T_k, k = 1..K (NULL unless computed) */
-  int iterations;        /* Newton iterations of the full solve */
-  double residual;       /* max_k |F_k| / (2 gamma_k T_g + sum_i |Q_ki|) at the solution */
-};
 /* b at equipartition T_k = T1 (constant eps: independent of T1). */
 double dg_b_of_T1(const struct dg_mixture *mx, const struct dg_restitution *r, double T1);
+/* T_1 of Eq. EqT1 (b = b(T_1)) into *T1. */
 int dg_steady_single(const struct dg_mixture *mx, const struct dg_restitution *r, double *T1);
+/* The full system, Eq. Tsteady, by Newton's method: T_k into T[0..K-1], the iterations taken
+ * and the residual reached, max_k |F_k| / (2 gamma_k T_g) with F_k the right side of Eq. sys. */
 int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r,
                    const struct dg_steady_params *p, double *T, int *iterations,
                    double *residual);
 
 /* ---- transient (kinetics.c) ------------------------------------------------------------- */
-/* Right-hand side of Eq. sys, and its Jacobian J[k*K + i] = d(dT_k/dt)/dT_i (J may be NULL). */
+/* Right-hand side of Eq. sys, and its Jacobian J[k*K + i] = d(dT_k/dt)/dT_i (J may be NULL);
+ * allocates nothing. dTdt must not overlap T. */
 void dg_sys_rhs(const struct dg_mixture *mx, const struct dg_restitution *r, const double *T,
                 double *dTdt, double *J);
 
@@ -402,7 +440,8 @@ void dg_atomic_abort(struct dg_atomic *a);
 /* Scalar lines of the TSV contract: "# name = value". */
 void dg_tsv_scalar(FILE *f, const char *name, double v);
 void dg_tsv_scalar_str(FILE *f, const char *name, const char *v);
-/* Header lines every table starts with: program, version, scene path, command. */
+/* Header lines every table starts with: program, version, command, scene path and the
+ * scene's command-line overrides ("none", or s->overrides). */
 void dg_tsv_preamble(FILE *f, const char *command, const struct dg_scene *s);
 
 /* HDF5 output, H5MD-style: observables/<name>/{time,value} with value[t][j] for the selected
@@ -419,7 +458,7 @@ int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *ti
 int dg_h5_close(struct dg_h5 *h, int commit);
 /* A file with only the program and version attributes (dg_h5_open adds command and scene),
  * and 1-D datasets at `path` ("columns/T_g_K"; groups are created as needed). */
-int dg_h5_create(struct dg_h5 **h, const char *path);
+int dg_h5_open_bare(struct dg_h5 **h, const char *path);
 int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v);
 int dg_h5_column_string(struct dg_h5 *h, const char *path, long n, char *const *v);
 /* A rows x cols dataset v[r * cols + c] at `path`, with `units` (NULL: from the name's

@@ -8,7 +8,6 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cooling_pair.h"
 #include "dustgas.h"
@@ -129,6 +128,7 @@ struct ctx {
   double *a, *sum;        /* T_k/m_k and sum_i Q_ki */
   double *ub, *xb;        /* a row's u = C_ki s2, and 1 + x (written as bits, below) */
   int *jb;                /* a row's table intervals (times 8: offsets into the table) */
+  double *fj;             /* jac's right-hand side, which it does not return (2K) */
   int sonine;             /* theory.closure = sonine: y = (T_k, a2_k), sonine.c's system */
 };
 
@@ -140,7 +140,7 @@ static inline void pair(const struct ctx *c, int mode, int k, int i, double Cki,
   const struct dg_mixture *mx = c->mx;
   double s2 = c->a[k] + c->a[i], s = sqrt(s2), F[2], D[2] = {0, 0};
   if (mode == ROW_CONSTANT) {
-    F[0] = 1 + c->r->epsilon, F[1] = F[0] * F[0];
+    dg_restitution_constant_F(c->r, F);
   } else if (mode == ROW_TABLE) {
     ft_eval(c->tab, Cki * s2, F, J ? D : NULL);
     D[0] *= Cki, D[1] *= Cki;
@@ -195,7 +195,9 @@ DG_INLINE void row_constant_body(const struct ctx *c, int k, const double *T, do
   const int K = mx->K;
   const double *restrict a = c->a, *restrict m = mx->m, *restrict sg = mx->sigma,
                *restrict n = mx->n;
-  double *restrict sum = c->sum, acc = 0, F0 = 1 + c->r->epsilon, F1 = F0 * F0;
+  double *restrict sum = c->sum, acc = 0, F[2];
+  dg_restitution_constant_F(c->r, F);
+  const double F0 = F[0], F1 = F[1];
 #pragma omp simd reduction(+ : acc)
   for (int i = k + 1; i < K; i++)
     acc += row_term(a[k] + a[i], F0, F1, sg[k], sg[i], m[k], m[i], n[k], n[i], T[k], T[i],
@@ -238,7 +240,8 @@ static void fast_rhs(const struct ctx *c, const double *T, double *f, double *J)
 }
 
 static void ctx_free(struct ctx *c) {
-  free(c->C), free(c->off), free(c->Cmax), free(c->a), free(c->sum), free(c->ub), free(c->xb), free(c->jb), free((void *)c->tab);
+  free(c->C), free(c->off), free(c->Cmax), free(c->a), free(c->sum), free(c->ub), free(c->xb);
+  free(c->jb), free(c->fj), free((void *)c->tab);
 }
 
 static int ctx_init(struct ctx *c, const struct dg_mixture *mx, const struct dg_restitution *r) {
@@ -247,8 +250,8 @@ static int ctx_init(struct ctx *c, const struct dg_mixture *mx, const struct dg_
   c->mx = mx, c->r = r;
   c->a = malloc(K * sizeof *c->a), c->sum = malloc(K * sizeof *c->sum);
   c->ub = malloc(K * sizeof *c->ub), c->xb = malloc(K * sizeof *c->xb);
-  c->jb = malloc(K * sizeof *c->jb);
-  if (!c->a || !c->sum || !c->ub || !c->xb || !c->jb) return DG_EFAIL;
+  c->jb = malloc(K * sizeof *c->jb), c->fj = malloc(2 * (size_t)K * sizeof *c->fj);
+  if (!c->a || !c->sum || !c->ub || !c->xb || !c->jb || !c->fj) return DG_EFAIL;
   if (!r->varies) return DG_OK;
   size_t np = (size_t)K * (K + 1) / 2;
   c->C = malloc(np * sizeof *c->C), c->off = malloc(K * sizeof *c->off);
@@ -297,11 +300,8 @@ static int jac(double t, const double y[], double *dfdy, double dfdt[], void *p)
   (void)t;
   const struct ctx *c = p;
   int n = c->mx->K * (c->sonine ? 2 : 1);
-  double *f = malloc(n * sizeof *f);
-  if (!f) return GSL_ENOMEM;
-  if (c->sonine) dg_sonine_rhs(c->mx, c->r->epsilon, y, f, dfdy);
-  else fast_rhs(c, y, f, dfdy);
-  free(f);
+  if (c->sonine) dg_sonine_rhs(c->mx, c->r->epsilon, y, c->fj, dfdy);
+  else fast_rhs(c, y, c->fj, dfdy);
   memset(dfdt, 0, n * sizeof *dfdt);
   return GSL_SUCCESS;
 }
@@ -343,12 +343,6 @@ const char *dg_stepper_choose(const struct dg_mixture *mx, const struct dg_resti
   return S < DG_AUTO_STIFF ? "rk8pd" : "msbdf";
 }
 
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r,
               const struct dg_evolve_params *p, int nt, const double *t, double *T,
               int *nt_done, unsigned long *steps) {
@@ -385,8 +379,7 @@ int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r,
     ctx_free(&c), free(y), free(f);
     return dg_error_set(DG_EFAIL, "out of memory for %d species", K);
   }
-  gsl_set_error_handler_off();
-  double tt = t[0], w0 = now(), wlast = w0;
+  double tt = t[0], w0 = dg_wall_seconds(), wlast = w0;
   int st = DG_OK, j = 1;
   *nt_done = 1;
   for (; j < nt; j++) {
@@ -419,7 +412,7 @@ int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r,
     }
     memcpy(T + (size_t)j * ny, y, ny * sizeof *y);
     *nt_done = j + 1;
-    double w = now();
+    double w = dg_wall_seconds();
     if (p->progress && w - w0 > 2 && w - wlast > 1) {
       p->progress(tt, t[nt - 1], d->e->count, w - w0);
       wlast = w;

@@ -28,19 +28,20 @@ struct key {
   const char *help;         /* meaning and unit */
 };
 
-static const char *const dist_names[] = {"power", "flat", "list", "size_power", "size_list",
-                                         "mass_grid", NULL};
-static const char *const list_size_names[] = {"diameter", "radius", "mass", NULL};
-static const char *const model_names[] = {"constant", "viscoelastic", NULL};
-static const char *const visco_names[] = {"series", "exact", NULL};
-static const char *const thermo_names[] = {"exact", "paper", "gaussian", NULL};
-static const char *const spacing_names[] = {"linear", "log", NULL};
+/* Names, index = value: from the lists of dustgas.h, but for disk.dust_to_gas_by, disk.drag and
+ * disk.model, whose enums (astro.h) they follow in order. */
+static const char *const dist_names[] = {DG_DISTRIBUTIONS(DG_ENUM_NAME) NULL};
+static const char *const list_size_names[] = {DG_LIST_SIZES(DG_ENUM_NAME) NULL};
+static const char *const model_names[] = {DG_EPS_MODELS(DG_ENUM_NAME) NULL};
+static const char *const visco_names[] = {DG_VISCO_FORMS(DG_ENUM_NAME) NULL};
+static const char *const thermo_names[] = {DG_THERMOSTATS(DG_ENUM_NAME) NULL};
+static const char *const spacing_names[] = {DG_SPACINGS(DG_ENUM_NAME) NULL};
 static const char *const by_names[] = {"number", "mass", NULL};
 static const char *const drag_names[] = {"paper", "epstein_specular", "epstein_diffuse", NULL};
 static const char *const disk_model_names[] = {"fixed", "mmsn", NULL};
-static const char *const preset_names[] = {"paper", "silica", "water_ice", NULL};
-static const char *const adhesion_names[] = {"paper", "chokshi", "thornton_ning", NULL};
-static const char *const closure_names[] = {"maxwell", "sonine", NULL};
+static const char *const preset_names[] = {DG_PRESETS(DG_ENUM_NAME) NULL};
+static const char *const adhesion_names[] = {DG_ADHESIONS(DG_ENUM_NAME) NULL};
+static const char *const closure_names[] = {DG_CLOSURES(DG_ENUM_NAME) NULL};
 
 #define OFF(f) offsetof(struct dg_scene, f)
 #define NUM(sec, key, ty, f, lo, hi, olo, ohi, def, help) \
@@ -656,6 +657,17 @@ int dg_scene_set(struct dg_scene *s, const char *section_dot_key, const char *va
   return DG_OK;
 }
 
+/* Append override o to s->overrides (tab-separated), or refuse an overlong set. */
+static int record_override(struct dg_scene *s, const char *o) {
+  size_t n = strlen(s->overrides), lo = strlen(o);
+  if (n + (n > 0) + lo >= sizeof s->overrides)
+    return dg_error_set(DG_EINPUT, "command line: the overrides take more than %zu characters "
+                        "in all", sizeof s->overrides - 1);
+  if (n) s->overrides[n++] = '\t';
+  memcpy(s->overrides + n, o, lo + 1);
+  return DG_OK;
+}
+
 /* "section.key=value" overrides, as from the command line; again = 1: a key set this way
  * before takes the new value (dg_scene_vary). */
 static int set_overrides(struct dg_scene *s, int noverride, char *const *overrides, int again) {
@@ -671,6 +683,7 @@ static int set_overrides(struct dg_scene *s, int noverride, char *const *overrid
     if (k >= 0 && s->key_line[k] < 0) s->key_line[k] = 0;
     int st = dg_scene_set(s, key, eq + 1);
     if (st) return st;
+    if (!again && (st = record_override(s, o))) return st;
   }
   return DG_OK;
 }

@@ -8,12 +8,10 @@
  * w = sqrt(2 pi) n_i sigma_ki^2, s^2 = T_k/m_k + T_i/m_i, r = (T_k/m_k)/s^2,
  * beta = (1 + eps) m_i/(m_k + m_i), with the polynomials in r below; the gas adds
  * 2 gamma_k (T_g - T_k) to dT_k/dt and -4 gamma_k (T_g/T_k) A_k to dA_k/dt (exact). */
-#include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "dustgas.h"
 #include "simd.h" /* DG_SIMD_FORMS: the x86-64-v4 form of the pair rows */
@@ -182,9 +180,7 @@ int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_st
     st = dg_error_set(DG_EFAIL, "out of memory for the %d x %d Jacobian", n2, n2);
     goto done;
   }
-  gsl_set_error_handler_off();
-  struct timespec t_start, now;
-  clock_gettime(CLOCK_MONOTONIC, &t_start);
+  double t_start = dg_wall_seconds();
   for (int k = 0; k < K; k++) y[K + k] = 0;
   dg_sonine_rhs(mx, eps, y, f, J);
   rn = resid(mx, y, f, sc);
@@ -217,10 +213,7 @@ int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_st
       goto done;
     }
     memcpy(y, yn, n2 * sizeof *y);
-    if (p->progress) {
-      clock_gettime(CLOCK_MONOTONIC, &now);
-      p->progress(it + 1, rn, now.tv_sec - t_start.tv_sec + 1e-9 * (now.tv_nsec - t_start.tv_nsec));
-    }
+    if (p->progress) p->progress(it + 1, rn, dg_wall_seconds() - t_start);
     if (rn > p->tol) dg_sonine_rhs(mx, eps, y, f, J);
   }
   if (rn > p->tol)
