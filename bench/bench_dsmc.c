@@ -12,6 +12,7 @@
 #include <string.h>
 #include <sys/resource.h>
 
+#include "dustgas.h"
 #include "dsmc_run.h"
 
 /* CPU seconds of the process (all threads): on a shared machine, a measure of the work

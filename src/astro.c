@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "constants.h"
+#include "steady.h"
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 

@@ -15,7 +15,7 @@
  */
 #ifndef DG_ASTRO_H
 #define DG_ASTRO_H
-#include "dustgas.h"
+#include "scene.h"
 
 /* Everything one estimate computes. Units in the names; "J" temperatures are k_B T. */
 struct dg_astro_result {

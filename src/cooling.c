@@ -19,7 +19,7 @@
 #include <string.h>
 
 #include "cooling_pair.h"
-#include "dustgas.h"
+#include "cooling.h"
 
 
 /* Q and its partial derivatives for one pair, given the pair's constants: pre = c n_i

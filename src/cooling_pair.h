@@ -5,7 +5,7 @@
 #define DG_COOLING_PAIR_H
 #include <stddef.h>
 
-#include "dustgas.h"
+#include "mixture.h"
 
 static const double DG_C_XI = 8.0 / 3.0 * 2.5066282746310002; /* (8/3) sqrt(2 pi) */
 

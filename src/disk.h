@@ -13,7 +13,8 @@
  */
 #ifndef DG_DISK_H
 #define DG_DISK_H
-#include "dustgas.h"
+#include "mixture.h"
+#include "restitution.h"
 
 /* One scene's bins and gas in SI, and the unit scales. */
 struct dg_disk {
@@ -71,14 +72,7 @@ void dg_disk_record_units(struct dg_record *rec, const struct dg_disk *d,
  * sizes_given_as = radius | mass; nothing for diameters (the outputs as they were). */
 void dg_disk_record_sizes(struct dg_record *rec, const struct dg_scene *s);
 
-/* Two-column list files ("a b" rows, '#' comments; docs/input.md): row() for each, whose
- * nonzero status stops the reading. `where` names mixture.list for messages, `fields` the
- * columns ("k n_k"). */
-int dg_list_rows(const char *path, const char *where, const char *fields,
-                 int (*row)(void *user, double a, double b, int line), void *user);
 /* The k-mer weights w_k = n_k/n_1 of [mixture] (power, flat, list; kmax defaults to 1 here)
  * and sum_k w_k k; *w malloc'd. */
 int dg_kmer_weights(const struct dg_scene *s, int *K, double **w, double *sum_wk);
-/* x, c, p of k-mers (struct dg_mixture): k, k^(1/3), k^(10/3). */
-void dg_mixture_kmer_shape(struct dg_mixture *mx);
 #endif

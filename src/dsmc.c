@@ -31,6 +31,7 @@
 #include <sys/mman.h>
 
 #include "dsmc_priv.h"
+#include "restitution.h"
 
 #define SUB_GRAINS 131072u      /* a sub-system holds at least this many grains ... */
 #define SUB_MAX 1024            /* ... and there are at most this many */

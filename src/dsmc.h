@@ -42,7 +42,7 @@
 #include <signal.h>
 #include <stdint.h>
 
-#include "dustgas.h"
+#include "mixture.h"
 #include "rng.h"
 
 #define DG_DSMC_LEVELS 4   /* speed classes per species (dsmc_epoch.c: why 4) */

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include "dsmc_priv.h"
+#include "restitution.h"
 
 /* The Ornstein-Uhlenbeck factors over dt for species j: v <- f v + s z, z ~ N(0, I),
  * f = exp(-gamma dt), s^2 = (T_g/m)(1 - f^2). 1 - f^2 comes from expm1 so that it keeps its

@@ -12,6 +12,7 @@
 
 #include "disk.h"
 #include "dsmc.h"
+#include "output.h"
 
 #define MAGIC "DGDSMC03"
 #define SPEED_T_MAX 1e6 /* a grain with m v^2 / 3 above this many times max(T0, T_g) is refused */

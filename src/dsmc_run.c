@@ -7,6 +7,8 @@
 #include "dsmc_run.h"
 
 #include "sticking.h"
+#include "wall.h"
+#include "steady.h"
 
 #define SUBSTEPS 10 /* advance in tenths of a sample interval (checkpoint and stop granularity) */
 

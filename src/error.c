@@ -3,7 +3,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 
-#include "dustgas.h"
+#include "error.h"
 
 /* GSL's default handler aborts the program on an error; the library reads GSL's status codes
  * instead. Switched off once, when a program linked with the library starts (before main). */

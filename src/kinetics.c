@@ -10,8 +10,10 @@
 #include <string.h>
 
 #include "cooling_pair.h"
-#include "dustgas.h"
+#include "kinetics.h"
 #include "simd.h" /* DG_SIMD_FORMS: the x86-64-v4 form of the pair rows */
+#include "wall.h"
+#include "sonine.h"
 
 static const struct {
   const char *name;

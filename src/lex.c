@@ -8,7 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "dustgas.h"
+#include "lex.h"
 
 int dg_text_line(FILE *f, const char *path, int lineno, char **buf, size_t *cap, int *eof) {
   *eof = 0;

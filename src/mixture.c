@@ -8,8 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "disk.h"
-#include "dustgas.h"
+#include "mixture.h"
 
 int dg_list_rows(const char *path, const char *where, const char *fields,
                  int (*row)(void *user, double a, double b, int line), void *user) {

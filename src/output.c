@@ -15,7 +15,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "dustgas.h"
+#include "version.h"
+#include "output.h"
 
 /* Remove path.tmp.PID files of writers that were killed (no process PID any more). */
 static void clean_stale(const char *path) {

@@ -8,7 +8,7 @@
  */
 #ifndef DG_RECORD_H
 #define DG_RECORD_H
-#include "dustgas.h"
+#include "output.h"
 
 #define DG_RECORD_NAME 64 /* longest scalar or column name, NUL included */
 

@@ -19,7 +19,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dustgas.h"
+#include "mixture.h"
+#include "restitution.h"
 
 /* docs/corrections.md §10: h_j of Eq. epsx, fitted to the contact equation (h_2 = -C1, h_4 = C2). */
 const double dg_h[21] = {1.0,

@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dustgas.h"
+#include "scene.h"
 
 enum key_type { T_DOUBLE, T_INT, T_ULONG, T_STRING, T_ENUM, T_BOOL };
 

@@ -8,7 +8,8 @@
  */
 #ifndef DG_SI_H
 #define DG_SI_H
-#include "dustgas.h"
+#include "mixture.h"
+#include "restitution.h"
 
 enum dg_drag { DG_DRAG_PAPER, DG_DRAG_EPSTEIN_SPECULAR, DG_DRAG_EPSTEIN_DIFFUSE };
 enum dg_dust_to_gas_by { DG_D2G_NUMBER, DG_D2G_MASS };

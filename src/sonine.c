@@ -13,7 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dustgas.h"
+#include "wall.h"
+#include "sonine.h"
 #include "simd.h" /* DG_SIMD_FORMS: the x86-64-v4 form of the pair rows */
 
 #define SQRT_2PI 2.5066282746310002

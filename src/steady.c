@@ -11,7 +11,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dustgas.h"
+#include "wall.h"
+#include "cooling.h"
+#include "steady.h"
+#include "kinetics.h"
 
 /* Eq. x. The printed closed form (Eq. x2) fails for b > 2.598 and loses digits for small b
  * (docs/corrections.md §4), so solve x^2 (x + b) = b in u = ln x instead:

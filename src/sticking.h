@@ -11,7 +11,7 @@
  */
 #ifndef DG_STICKING_H
 #define DG_STICKING_H
-#include "dustgas.h"
+#include "scene.h"
 
 /* The sticking rule, one for every output (estimate, the sticking matrix, the DSMC): a
  * collision of grains of diameters sigma_a, sigma_b sticks when its normal impact energy

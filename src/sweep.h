@@ -24,7 +24,7 @@
  */
 #ifndef DG_SWEEP_H
 #define DG_SWEEP_H
-#include "dustgas.h"
+#include "scene.h"
 
 #define DG_SWEEP_KEY_MAX 96
 #define DG_SWEEP_KEYS_MAX 256            /* keys of a manifest (a scene has fewer) */

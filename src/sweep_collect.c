@@ -12,6 +12,7 @@
 
 #include "record.h"
 #include "sweep_priv.h"
+#include "version.h"
 
 /* ---- collection ------------------------------------------------------------------------- */
 struct point_scalars {

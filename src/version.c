@@ -1,5 +1,5 @@
 /* version.c: the build's version (dustgas.h), compiled in by the Makefile (DG_VERSION). */
-#include "dustgas.h"
+#include "version.h"
 
 #ifndef DG_VERSION
 #define DG_VERSION "unknown"

@@ -1,7 +1,7 @@
 /* wall.c: the wall clock of progress reports and wall-time columns (dustgas.h). */
 #include <time.h>
 
-#include "dustgas.h"
+#include "wall.h"
 
 double dg_wall_seconds(void) {
   struct timespec ts;

@@ -6,6 +6,7 @@
 
 #include "check.h"
 #include "dsmc.h"
+#include "restitution.h"
 
 struct sys {
   struct dg_scene s;

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dustgas.h"
 #include "check.h"
 #include "dsmc.h"
 #include "dsmc_priv.h"

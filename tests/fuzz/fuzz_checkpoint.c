@@ -10,6 +10,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "dustgas.h"
 #include "dsmc.h"
 
 static struct dg_scene s;
