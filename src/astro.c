@@ -87,7 +87,7 @@ static int ctx_T1(struct astro_ctx *c, double sigma, double *T1, double *b, doub
   if (st) return st;
   dg_disk_reduce(&c->d, c->s, &c->mx, &c->r);
   if (!c->visco) { /* b does not depend on T_1 */
-    if (c->r.epsilon == 1) { /* no cooling: T_1 = T_g exactly */
+    if (dg_restitution_elastic(&c->r)) { /* no cooling: T_1 = T_g exactly */
       *b = INFINITY;
       *B = 1.0;
     } else {
@@ -226,7 +226,6 @@ static int results_finite(const struct dg_scene *s, const struct dg_astro_result
 
 int dg_astro_estimate(const struct dg_scene *s, struct dg_astro_result *r) {
   struct astro_ctx c;
-  gsl_set_error_handler_off(); /* the library reports through status codes, never aborts */
   memset(r, 0, sizeof *r);
   int st = ctx_init(&c, s);
   if (st) { ctx_free(&c); return st; }

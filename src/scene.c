@@ -28,17 +28,16 @@ struct key {
   const char *help;         /* meaning and unit */
 };
 
-/* Names, index = value: from the lists of dustgas.h, but for disk.dust_to_gas_by, disk.drag and
- * disk.model, whose enums (astro.h) they follow in order. */
+/* Names, index = value: from the lists of scene.h. */
 static const char *const dist_names[] = {DG_DISTRIBUTIONS(DG_ENUM_NAME) NULL};
 static const char *const list_size_names[] = {DG_LIST_SIZES(DG_ENUM_NAME) NULL};
 static const char *const model_names[] = {DG_EPS_MODELS(DG_ENUM_NAME) NULL};
 static const char *const visco_names[] = {DG_VISCO_FORMS(DG_ENUM_NAME) NULL};
 static const char *const thermo_names[] = {DG_THERMOSTATS(DG_ENUM_NAME) NULL};
 static const char *const spacing_names[] = {DG_SPACINGS(DG_ENUM_NAME) NULL};
-static const char *const by_names[] = {"number", "mass", NULL};
-static const char *const drag_names[] = {"paper", "epstein_specular", "epstein_diffuse", NULL};
-static const char *const disk_model_names[] = {"fixed", "mmsn", NULL};
+const char *const dg_d2g_by_names[] = {DG_D2G_BYS(DG_ENUM_NAME) NULL};
+const char *const dg_drag_names[] = {DG_DRAGS(DG_ENUM_NAME) NULL};
+static const char *const disk_model_names[] = {DG_DISK_MODELS(DG_ENUM_NAME) NULL};
 static const char *const preset_names[] = {DG_PRESETS(DG_ENUM_NAME) NULL};
 static const char *const adhesion_names[] = {DG_ADHESIONS(DG_ENUM_NAME) NULL};
 static const char *const closure_names[] = {DG_CLOSURES(DG_ENUM_NAME) NULL};
@@ -173,9 +172,9 @@ static const struct key keys[] = {
         "molar mass of the gas molecules [g/mol] (the paper used 40)"),
     NUM("disk", "dust_to_gas", T_DOUBLE, disk.dust_to_gas, 0, INF, 1, 0, "1e-3",
         "dust-to-gas ratio: n_1/n_g (by = number) or dust/gas mass density (by = mass)"),
-    ENUM("disk", "dust_to_gas_by", disk.dust_to_gas_by, by_names, "number",
+    ENUM("disk", "dust_to_gas_by", disk.dust_to_gas_by, dg_d2g_by_names, "number",
          "how dust_to_gas is given: number (n_1/n_g) | mass (rho_dust/rho_gas)"),
-    ENUM("disk", "drag", disk.drag, drag_names, "paper",
+    ENUM("disk", "drag", disk.drag, dg_drag_names, "paper",
          "gas drag: paper (Sec. II) | epstein_specular | epstein_diffuse (docs/corrections.md §9)"),
     NUM("disk", "sigma_m", T_DOUBLE, disk.sigma_m, 0, INF, 1, 0, NULL,
         "diameter of the smallest grains sigma_1 [m]"),

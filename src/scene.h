@@ -34,6 +34,11 @@
   X(DG_PRESET_PAPER, "paper") X(DG_PRESET_SILICA, "silica") X(DG_PRESET_WATER_ICE, "water_ice")
 #define DG_ADHESIONS(X)                                                                        \
   X(DG_ADH_PAPER, "paper") X(DG_ADH_CHOKSHI, "chokshi") X(DG_ADH_THORNTON_NING, "thornton_ning")
+#define DG_DRAGS(X)                                                                            \
+  X(DG_DRAG_PAPER, "paper") X(DG_DRAG_EPSTEIN_SPECULAR, "epstein_specular")                    \
+  X(DG_DRAG_EPSTEIN_DIFFUSE, "epstein_diffuse")
+#define DG_D2G_BYS(X) X(DG_D2G_NUMBER, "number") X(DG_D2G_MASS, "mass")
+#define DG_DISK_MODELS(X) X(DG_DISK_FIXED, "fixed") X(DG_DISK_MMSN, "mmsn")
 enum dg_distribution { DG_DISTRIBUTIONS(DG_ENUM_ID) };
 enum dg_list_size { DG_LIST_SIZES(DG_ENUM_ID) };
 enum dg_eps_model { DG_EPS_MODELS(DG_ENUM_ID) };
@@ -43,6 +48,12 @@ enum dg_spacing { DG_SPACINGS(DG_ENUM_ID) };
 enum dg_closure { DG_CLOSURES(DG_ENUM_ID) };
 enum dg_preset { DG_PRESETS(DG_ENUM_ID) };
 enum dg_adhesion { DG_ADHESIONS(DG_ENUM_ID) };
+enum dg_drag { DG_DRAGS(DG_ENUM_ID) };             /* disk.drag (si.c: the drag laws) */
+enum dg_dust_to_gas_by { DG_D2G_BYS(DG_ENUM_ID) };  /* disk.dust_to_gas_by */
+enum dg_disk_model { DG_DISK_MODELS(DG_ENUM_ID) };  /* disk.model */
+/* The names of disk.drag and disk.dust_to_gas_by values, index = value (scene.c), for the
+ * tables that print them. */
+extern const char *const dg_drag_names[], *const dg_d2g_by_names[];
 
 /* What a run computes: [output] keys. Nothing that is not asked for is computed. */
 struct dg_output_params {

@@ -11,9 +11,6 @@
 #include "mixture.h"
 #include "restitution.h"
 
-enum dg_drag { DG_DRAG_PAPER, DG_DRAG_EPSTEIN_SPECULAR, DG_DRAG_EPSTEIN_DIFFUSE };
-enum dg_dust_to_gas_by { DG_D2G_NUMBER, DG_D2G_MASS };
-enum dg_disk_model { DG_DISK_FIXED, DG_DISK_MMSN };
 
 #define DG_SI_Q0 0.09                /* pure number of Eq. Wad */
 #define DG_SI_MMSN_T1AU 280.0        /* MMSN midplane temperature at 1 AU [K] */

@@ -7,8 +7,8 @@
 
 #include "si.h"
 
-const char *const dg_adhesion_name[3] = {"paper", "chokshi", "thornton_ning"};
-const char *const dg_preset_name[3] = {"paper", "silica", "water_ice"};
+const char *const dg_adhesion_name[3] = {DG_ADHESIONS(DG_ENUM_NAME)};
+const char *const dg_preset_name[3] = {DG_PRESETS(DG_ENUM_NAME)};
 
 double dg_stick_threshold(const struct dg_material_params *mt, double sigma_a, double sigma_b) {
   double E;
