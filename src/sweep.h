@@ -65,10 +65,8 @@ int dg_manifest_validate(const struct dg_manifest *m);
 void dg_manifest_free(struct dg_manifest *m);
 /* Value index of each key for point `index` (0 <= index < npoints). */
 void dg_manifest_choice(const struct dg_manifest *m, long index, int *choice);
-/* The run id of point `index`: 16 hex digits and a NUL. */
-void dg_manifest_run_id(const struct dg_manifest *m, long index, char id[17]);
-/* Check a loaded scene against what `engine` needs (required keys). */
-int dg_sweep_engine_require(const char *engine, const struct dg_scene *s);
+/* The run id of point `index`: 16 hex digits and a NUL (DG_EFAIL when out of memory). */
+int dg_manifest_run_id(const struct dg_manifest *m, long index, char id[17]);
 
 /* Write dir/base.ini and dir/jobs.tsv (kept as it is when it already describes this
  * manifest; replaced, with a note on stderr, when the manifest changed). */

@@ -127,7 +127,11 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
   }
   for (long p = 0; p < m->npoints; p++) {
     dg_manifest_choice(m, p, choice);
-    dg_manifest_run_id(m, p, ids[p]);
+    if (dg_manifest_run_id(m, p, ids[p])) {
+      free(choice), free(ids);
+      dg_atomic_abort(&a);
+      return DG_EFAIL;
+    }
     fprintf(f, "%s\t%ld\t%ld", ids[p], p, p / m->batch);
     for (int i = 0; i < m->nkeys; i++)
       if (m->keys[i].n > 1)

@@ -414,29 +414,29 @@ void dg_manifest_choice(const struct dg_manifest *m, long index, int *choice) {
     if (!product_key(m, i)) choice[i] = choice[m->zip_leader];
 }
 
-void dg_manifest_run_id(const struct dg_manifest *m, long index, char id[17]) {
+int dg_manifest_run_id(const struct dg_manifest *m, long index, char id[17]) {
   int *choice = malloc((size_t)m->nkeys * sizeof *choice);
-  char **kv = malloc((size_t)m->nkeys * sizeof *kv);
-  unsigned long long h = fnv(FNV0, m->engine);
-  if (!choice || !kv) { free(choice); free(kv); snprintf(id, 17, "%016llx", 0ULL); return; }
-  dg_manifest_choice(m, index, choice);
-  for (int i = 0; i < m->nkeys; i++) {
+  char **kv = calloc((size_t)m->nkeys, sizeof *kv);
+  int st = !choice || !kv ? DG_EFAIL : DG_OK;
+  if (!st) dg_manifest_choice(m, index, choice);
+  for (int i = 0; i < m->nkeys && !st; i++) {
     const char *v = m->keys[i].value[choice[i]];
-    kv[i] = malloc(strlen(m->keys[i].key) + strlen(v) + 2);
-    if (kv[i]) sprintf(kv[i], "%s=%s", m->keys[i].key, v);
-    else kv[i] = xstrdup("");
+    if (!(kv[i] = malloc(strlen(m->keys[i].key) + strlen(v) + 2))) st = DG_EFAIL;
+    else sprintf(kv[i], "%s=%s", m->keys[i].key, v);
   }
-  qsort(kv, (size_t)m->nkeys, sizeof *kv, cmp_str);
-  for (int i = 0; i < m->nkeys; i++) {
-    h = fnv(h, kv[i] ? kv[i] : "");
-    free(kv[i]);
+  unsigned long long h = fnv(FNV0, m->engine);
+  if (!st) {
+    qsort(kv, (size_t)m->nkeys, sizeof *kv, cmp_str);
+    for (int i = 0; i < m->nkeys; i++) h = fnv(h, kv[i]);
+    snprintf(id, 17, "%016llx", h);
   }
+  for (int i = 0; kv && i < m->nkeys; i++) free(kv[i]);
   free(kv);
   free(choice);
-  snprintf(id, 17, "%016llx", h);
+  return st ? dg_error_set(DG_EFAIL, "out of memory for the run id of point %ld", index) : DG_OK;
 }
 
-int dg_sweep_engine_require(const char *engine, const struct dg_scene *s) {
+static int engine_require(const char *engine, const struct dg_scene *s) {
   const struct dg_engine *e = dg_engine_find(engine);
   return e ? e->require(s) : dg_error_set(DG_EINPUT, "unknown engine '%s'", engine);
 }
@@ -500,7 +500,7 @@ int dg_manifest_validate(const struct dg_manifest *m) {
     char what[64];
     snprintf(what, sizeof what, " (at point %ld)", p);
     if (dg_scene_vary(s, nsw, ov)) st = blame(m, what);
-    else if (dg_sweep_engine_require(m->engine, s)) st = blame(m, " (engine needs it)");
+    else if (engine_require(m->engine, s)) st = blame(m, " (engine needs it)");
   }
 done:
   if (ov)
