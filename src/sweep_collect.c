@@ -185,6 +185,23 @@ static int write_h5(const char *path, const struct dg_jobs *j, long nrow, int nc
   return st ? st : st2;
 }
 
+/* The collected table's provenance: the sweep, its manifest, the single-valued keys as
+ * written, the swept keys, the point counts. */
+static void write_header(FILE *f, const struct dg_jobs *j, long failed) {
+  dg_tsv_scalar_str(f, "program", "dustgas");
+  dg_tsv_scalar_str(f, "version", dg_version);
+  dg_tsv_scalar_str(f, "command", "sweep collect");
+  dg_tsv_scalar_str(f, "name", j->name);
+  dg_tsv_scalar_str(f, "engine", j->engine);
+  dg_tsv_scalar_str(f, "manifest", j->manifest);
+  dg_tsv_scalar_str(f, "manifest_hash", j->hash);
+  for (int b = 0; b < j->nbase; b++) fprintf(f, "# base.%s\n", j->base[b]);
+  fprintf(f, "# swept =");
+  for (int x = 0; x < j->naxis; x++) fprintf(f, " %s", j->axis[x]);
+  fprintf(f, "%s\n", j->naxis ? "" : " none");
+  fprintf(f, "# points = %ld\n# failed_points = %ld\n", j->n, failed);
+}
+
 int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
   struct dg_jobs j;
   int st = dg_jobs_read(&j, dir);
@@ -275,18 +292,7 @@ int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
 
   struct dg_atomic a;
   if ((st = dg_atomic_open(&a, tsv))) goto free_table;
-  dg_tsv_scalar_str(a.f, "program", "dustgas");
-  dg_tsv_scalar_str(a.f, "version", dg_version);
-  dg_tsv_scalar_str(a.f, "command", "sweep collect");
-  dg_tsv_scalar_str(a.f, "name", j.name);
-  dg_tsv_scalar_str(a.f, "engine", j.engine);
-  dg_tsv_scalar_str(a.f, "manifest", j.manifest);
-  dg_tsv_scalar_str(a.f, "manifest_hash", j.hash);
-  for (int b = 0; b < j.nbase; b++) fprintf(a.f, "# base.%s\n", j.base[b]);
-  fprintf(a.f, "# swept =");
-  for (int x = 0; x < j.naxis; x++) fprintf(a.f, " %s", j.axis[x]);
-  fprintf(a.f, "%s\n", j.naxis ? "" : " none");
-  fprintf(a.f, "# points = %ld\n# failed_points = %ld\n", j.n, failed);
+  write_header(a.f, &j, failed);
   if (all) fprintf(a.f, "# rows = %ld\n", nrow);
   for (c = 0; c < ncol; c++) fprintf(a.f, "%s%s", c ? "\t" : "", names[c]);
   fputc('\n', a.f);
