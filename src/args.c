@@ -4,6 +4,8 @@
 
 #include "commands.h"
 
+const char *const dg_args_h5[] = {"-o OUT.h5", NULL};
+
 int dg_args_parse(struct dg_args *a, int argc, char **argv, const char *const *extra) {
   memset(a, 0, sizeof *a);
   a->override = argv + argc; /* overrides are gathered at the front of argv below */

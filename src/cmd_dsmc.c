@@ -1,5 +1,6 @@
-/* cmd_dsmc.c: `dustgas dsmc SCENE.ini`: run the DSMC of the scene (dg_dsmc_run, dsmc_run.h)
- * and print its summary: steady means of T_k and a2_k over the samples after dsmc.transient
+/* cmd_dsmc.c: the dsmc engine (dg_engine_dsmc) and its command's hooks (dg_command_dsmc, run by
+ * the driver of command.c). The run is the DSMC of the scene (dg_dsmc_run, dsmc_run.h); its
+ * record is the summary: steady means of T_k and a2_k over the samples after dsmc.transient
  * with error bars from the correlated series, the effective number of independent samples
  * and a flag per species, beside the full K-species steady state of the theory (Eq.
  * Tsteady). -o FILE.h5 writes the sampled time series; --checkpoint FILE resumes from FILE
@@ -16,25 +17,32 @@
 #include "dsmc_run.h"
 #include "engine.h"
 
+/* SIGINT sets the flag the run polls (a signal handler reaches only static storage; the
+ * command installs the handler for the run alone). */
 static volatile sig_atomic_t stop_flag;
 static void on_sigint(int sig) {
   (void)sig;
   stop_flag = 1;
 }
 
-/* Progress on stderr: on a terminal one line rewritten every half second; otherwise (a log
- * file) a line every PROGRESS_LOG_S seconds of wall time. */
+/* Progress: on a terminal a status rewritten every half second (as the run calls); otherwise
+ * (a log file) a line every PROGRESS_LOG_S seconds of wall time. */
 #define PROGRESS_LOG_S 10
-static int progress_tty;
-static void progress(const struct dg_dsmc *d, double t_end, double el) {
-  static double logged;
-  if (!progress_tty && el - logged < PROGRESS_LOG_S) return;
-  logged = el;
+struct progress_to {
+  const struct dg_progress *p;
+  double logged; /* wall time of the last line in a log */
+};
+static void progress(void *user, const struct dg_dsmc *d, double t_end, double el) {
+  struct progress_to *to = user;
+  int tty = to->p->tty;
+  if (!tty && el - to->logged < PROGRESS_LOG_S) return;
+  to->logged = el;
   double frac = d->t / t_end;
   double eta = frac > 0 ? el * (1 - frac) / frac : 0;
-  fprintf(stderr, "%sdsmc: t = %.4g / %.4g (%4.1f%%), %.3g collisions, %.3g M/s, ETA %.0f s%s",
-          progress_tty ? "\r" : "", d->t, t_end, 100 * frac, (double)d->st.collisions,
-          el > 0 ? d->st.collisions / el * 1e-6 : 0.0, eta, progress_tty ? "   " : "\n");
+  dg_progress_say(to->p, tty ? DG_PROGRESS_STATUS : DG_PROGRESS_LINE,
+                  "dsmc: t = %.4g / %.4g (%4.1f%%), %.3g collisions, %.3g M/s, ETA %.0f s", d->t,
+                  t_end, 100 * frac, (double)d->st.collisions,
+                  el > 0 ? d->st.collisions / el * 1e-6 : 0.0, eta);
 }
 
 /* Disk scenes: the measured sticking matrix of the kept bins over the averaging window,
@@ -290,91 +298,94 @@ static void fill_note(struct dg_record *f, const struct dg_scene *s,
                  DG_DSMC_RELAX_WINDOWS, nmin);
 }
 
-static const char *const extra_flags[] = {"-o OUT.h5", "--checkpoint FILE",
-                                          "--checkpoint-every SEC", NULL};
+/* The command's output state (io->out): its options, the SIGINT handler it replaced, and the
+ * result of the run kept for -o. */
+struct dsmc_out {
+  struct dg_dsmc_run_opts o;
+  const char *h5;
+  struct sigaction old;
+  struct dg_dsmc_result res;
+  int kept;
+};
 
-static int run_scene(const struct dg_scene *s, const char *out, struct dg_dsmc_run_opts *o,
-                     struct dg_record *rec);
-
-int dg_cmd_dsmc(int argc, char **argv) {
-  struct dg_args a;
-  if (dg_args_parse(&a, argc, argv, extra_flags)) {
-    fprintf(stderr, "dustgas: %s\n", dg_error_message());
-    return DG_EINPUT;
-  }
-  if (a.help) {
-    dg_args_help("dsmc", extra_flags,
-                 "Direct Simulation Monte Carlo of the mixture in the gas (Sec. III). Prints\n"
-                 "steady means of T_k over the samples after dsmc.transient with error bars\n"
-                 "from the correlated series (flagged when the window is too short), the\n"
-                 "Sonine a2, and the theory's full steady state (Eq. Tsteady). Disk scenes\n"
-                 "(sizes in m): SI columns, the bins with >= dsmc.min_grains grains, and the\n"
-                 "measured sticking fraction per pair of bins (docs/dsmc.md, Disk scenes).\n"
-                 "  -o FILE.h5               time series T_k(t), a2_k(t) (H5MD-style)\n"
-                 "  --checkpoint FILE        resume from FILE if it exists; write it\n"
-                 "                           periodically and on SIGINT\n"
-                 "  --checkpoint-every SEC   checkpoint interval, wall seconds (default 600)",
-                 dg_engine_find("dsmc")->sections);
-    return 0;
-  }
-  struct dg_dsmc_run_opts o = {.checkpoint = a.extra_value[1], .checkpoint_every = 600};
-  if (a.extra_value[2]) {
+/* --checkpoint FILE, --checkpoint-every SEC (default 600), -o OUT.h5. */
+static int dsmc_setup(void *out, const struct dg_args *a) {
+  struct dsmc_out *x = out;
+  x->h5 = a->out;
+  x->o = (struct dg_dsmc_run_opts){.checkpoint = a->extra_value[1], .checkpoint_every = 600};
+  if (a->extra_value[2]) {
     char *end;
-    o.checkpoint_every = strtod(a.extra_value[2], &end);
-    if (*end || !(o.checkpoint_every > 0)) {
-      fprintf(stderr, "dustgas: dsmc: --checkpoint-every needs a positive number of seconds\n");
-      return DG_EINPUT;
-    }
+    x->o.checkpoint_every = strtod(a->extra_value[2], &end);
+    if (*end || !(x->o.checkpoint_every > 0))
+      return dg_error_set(DG_EINPUT, "--checkpoint-every needs a positive number of seconds");
   }
-  for (int e = 0; e < 2; e++)
-    if (a.extra_value[e] && dg_output_check(a.extra_value[e])) {
-      fprintf(stderr, "dustgas: dsmc: %s\n", dg_error_message());
-      return DG_EINPUT;
-    }
-  struct dg_scene *s = malloc(sizeof *s);
-  if (!s) {
-    fprintf(stderr, "dustgas: dsmc: out of memory\n");
-    return DG_EFAIL;
+  return DG_OK;
+}
+
+static void dsmc_interrupt(void *out, int on) {
+  struct dsmc_out *x = out;
+  if (!on) {
+    sigaction(SIGINT, &x->old, NULL);
+    return;
   }
-  int st = dg_args_scene(&a, s);
-  if (st) {
-    free(s);
-    return st;
-  }
-  struct sigaction sa, old;
+  struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_sigint;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old);
+  sigaction(SIGINT, &sa, &x->old);
   stop_flag = 0;
-  o.stop = &stop_flag;
-  progress_tty = isatty(2);
-  o.progress = progress;
-  const struct dg_engine *e = dg_engine_find("dsmc");
-  struct dg_record rec;
-  dg_record_init(&rec, "dsmc", s);
-  st = e->require(s);
-  if (!st) st = run_scene(s, a.out, &o, &rec);
-  sigaction(SIGINT, &old, NULL);
-  if (rec.note[0]) fprintf(stderr, "dustgas dsmc: %s\n", rec.note);
-  /* the table even of a failed run: an interrupted one prints its samples so far */
-  int st2 = rec.nscalar ? dg_record_write(stdout, &rec) : DG_OK;
-  if (!st) st = st2;
-  if (st) fprintf(stderr, "dustgas: %s\n", dg_error_message());
-  dg_record_free(&rec);
-  free(s);
-  return st;
+  x->o.stop = &stop_flag;
 }
 
-/* The run after the scene is loaded, for the command (with -o, --checkpoint, SIGINT and
- * progress) and for the engine table (without: dg_engine_dsmc). */
-static int run_scene(const struct dg_scene *s, const char *out, struct dg_dsmc_run_opts *o,
-                     struct dg_record *rec) {
+static int dsmc_write(void *out, const struct dg_args *a, const struct dg_record *rec) {
+  struct dsmc_out *x = out;
+  return a->out && x->kept ? write_h5(a->out, x->res.s, &x->res, rec) : DG_OK;
+}
+
+static void dsmc_release(void *out) {
+  struct dsmc_out *x = out;
+  if (x->kept) dg_dsmc_result_free(&x->res);
+}
+
+const struct dg_command dg_command_dsmc = {
+    .help = "Direct Simulation Monte Carlo of the mixture in the gas (Sec. III). Prints\n"
+            "steady means of T_k over the samples after dsmc.transient with error bars\n"
+            "from the correlated series (flagged when the window is too short), the\n"
+            "Sonine a2, and the theory's full steady state (Eq. Tsteady). Disk scenes\n"
+            "(sizes in m): SI columns, the bins with >= dsmc.min_grains grains, and the\n"
+            "measured sticking fraction per pair of bins (docs/dsmc.md, Disk scenes).\n"
+            "  -o FILE.h5               time series T_k(t), a2_k(t) (H5MD-style)\n"
+            "  --checkpoint FILE        resume from FILE if it exists; write it\n"
+            "                           periodically and on SIGINT\n"
+            "  --checkpoint-every SEC   checkpoint interval, wall seconds (default 600)",
+    .options = (const char *const[]){"-o OUT.h5", "--checkpoint FILE", "--checkpoint-every SEC",
+                                     NULL},
+    .outputs = 3,
+    .prefix = "dustgas",
+    .out_prefix = "dustgas: dsmc",
+    .print_failed = 1,
+    .out_size = sizeof(struct dsmc_out),
+    .setup = dsmc_setup,
+    .interrupt = dsmc_interrupt,
+    .write = dsmc_write,
+    .release = dsmc_release,
+};
+
+/* The run: with the command's state (io->out) its checkpoint, SIGINT's stop and the result
+ * kept for -o; a sweep's point runs without. */
+int dg_engine_dsmc(const struct dg_scene *s, struct dg_record *rec,
+                   const struct dg_engine_io *io) {
+  struct dsmc_out *x = io ? io->out : NULL;
+  struct dg_dsmc_run_opts none = {0}, *o = x ? &x->o : &none;
+  struct progress_to to = {io ? io->progress : NULL, 0};
+  o->progress = to.p ? progress : NULL;
+  o->progress_user = &to;
   struct dg_dsmc_result res;
   int st = dg_dsmc_run(s, o, &res);
-  if (o->progress && progress_tty && res.d) fprintf(stderr, "\n");
+  if (to.p && res.d) dg_progress_say(to.p, DG_PROGRESS_END, "%s", "");
   if (!st && res.resumed)
-    fprintf(stderr, "dustgas dsmc: resumed from %s at t = %g\n", o->checkpoint, res.t_resumed);
+    dg_progress_say(to.p, DG_PROGRESS_LINE, "dustgas dsmc: resumed from %s at t = %g",
+                    o->checkpoint, res.t_resumed);
   if (!st) {
     char msg[256];
     snprintf(msg, sizeof msg, "%s", dg_error_message());
@@ -384,14 +395,12 @@ static int run_scene(const struct dg_scene *s, const char *out, struct dg_dsmc_r
       st = dg_error_set(DG_EFAIL, "dsmc: interrupted at t = %g%s%s", res.d->t,
                         o->checkpoint ? "; checkpoint written to " : "",
                         o->checkpoint ? o->checkpoint : "");
-    else if (out)
-      st = write_h5(out, res.s, &res, rec);
+  }
+  o->progress = NULL, o->progress_user = NULL; /* `to` ends here */
+  if (!st && x && x->h5) {
+    x->res = res, x->kept = 1;
+    return st;
   }
   dg_dsmc_result_free(&res);
   return st;
-}
-
-int dg_engine_dsmc(const struct dg_scene *s, struct dg_record *rec) {
-  struct dg_dsmc_run_opts o = {0};
-  return run_scene(s, NULL, &o, rec);
 }

@@ -1,4 +1,5 @@
-/* cmd_estimate.c: `dustgas estimate SCENE`, the SI estimate for one disk point (astro.h).
+/* cmd_estimate.c: the estimate engine, the SI estimate for one disk point (astro.h), and its
+ * command's hooks (dg_command_estimate; the driver is command.c).
  *
  * The engine (dg_engine_estimate) fills a record: "# name = value" scalars (every input
  * parameter and every result, units in the names), then a table of W_ad and f_stick per
@@ -105,7 +106,9 @@ static void put_scalars(struct dg_record *rec, const struct dg_scene *s,
   }
 }
 
-int dg_engine_estimate(const struct dg_scene *s, struct dg_record *rec) {
+int dg_engine_estimate(const struct dg_scene *s, struct dg_record *rec,
+                       const struct dg_engine_io *io) {
+  (void)io; /* quick: no progress, and -o writes the record */
   struct dg_astro_result r;
   int st = dg_astro_estimate(s, &r);
   if (st) return st;
@@ -140,53 +143,36 @@ int dg_engine_estimate(const struct dg_scene *s, struct dg_record *rec) {
   return DG_OK;
 }
 
-static const char *const options[] = {"-o OUT.h5", NULL};
-
-int dg_cmd_estimate(int argc, char **argv) {
-  const struct dg_engine *e = dg_engine_find("estimate");
-  struct dg_args a;
-  if (dg_args_parse(&a, argc, argv, options)) {
-    fprintf(stderr, "dustgas: %s\n", dg_error_message());
-    return DG_EINPUT;
+/* -o: the scalars as attributes of the root, the pair table as pairs/<column>. */
+static int write_h5(void *out, const struct dg_args *a, const struct dg_record *rec) {
+  (void)out;
+  struct dg_h5 *h;
+  int st = a->out ? dg_h5_open(&h, a->out, "estimate", rec->scene) : DG_OK;
+  if (!st && a->out) {
+    st = dg_record_h5_attrs(h, rec);
+    if (!st) st = dg_record_h5_table(h, rec, "pairs");
+    int st2 = dg_h5_close(h, st == DG_OK);
+    if (!st) st = st2;
   }
-  if (a.help) {
-    dg_args_help("estimate", options,
-                 "SI estimate for a disk or cloud point (paper Sec. IV): gamma_1, xi_01,\n"
-                 "b = 2 gamma_01/xi_01, B = T_1/T_g (cubic Eq. x for constant eps, EqT1 for\n"
-                 "viscoelastic grains), W_ad (Eq. Wad, q0 = 0.09), the bouncing criterion\n"
-                 "T_1 > W_ad (Eq. cond), the sticking fraction 1 - exp(-W_ad/T_1), the\n"
-                 "relaxation time tau = 1/(2 gamma_1) and the critical diameter sigma_c at which\n"
-                 "T_1 = W_ad, searched between disk.sigma_c_min_m and disk.sigma_c_max_m\n"
-                 "(sigma_c_status: 0 found, -1 every size bounces, 1 every size sticks, 2 several\n"
-                 "crossings, the smallest reported, 3 none where the restitution model holds;\n"
-                 "sigma_c_outside: searched sizes outside the model's range). W_ad is the\n"
-                 "threshold energy of material.adhesion; sigma_c_<model>_m and the band\n"
-                 "sigma_c_band_min_m .. max_m over the models and the materials {the scene's,\n"
-                 "silica, water_ice} (docs/sticking.md). mixture.kmax defaults to 1 here.",
-                 e->sections);
-    return 0;
-  }
-  if (a.out && dg_output_check(a.out)) {
-    fprintf(stderr, "dustgas: estimate: %s\n", dg_error_message());
-    return DG_EINPUT;
-  }
-  static struct dg_scene s;
-  int st = dg_args_scene(&a, &s);
-  if (st) return st;
-  struct dg_record rec;
-  dg_record_init(&rec, "estimate", &s);
-  if (!(st = e->require(&s)) && !(st = e->run(&s, &rec))) {
-    if (rec.note[0]) fprintf(stderr, "dustgas estimate: %s\n", rec.note);
-    struct dg_h5 *h;
-    if (a.out && !(st = dg_h5_open(&h, a.out, "estimate", &s))) {
-      st = dg_record_h5_attrs(h, &rec);
-      if (!st) st = dg_record_h5_table(h, &rec, "pairs");
-      int st2 = dg_h5_close(h, st == DG_OK);
-      if (!st) st = st2;
-    }
-    if (!st) st = dg_record_write(stdout, &rec);
-  }
-  if (st) fprintf(stderr, "dustgas: %s\n", dg_error_message());
-  dg_record_free(&rec);
   return st;
 }
+
+const struct dg_command dg_command_estimate = {
+    .help = "SI estimate for a disk or cloud point (paper Sec. IV): gamma_1, xi_01,\n"
+            "b = 2 gamma_01/xi_01, B = T_1/T_g (cubic Eq. x for constant eps, EqT1 for\n"
+            "viscoelastic grains), W_ad (Eq. Wad, q0 = 0.09), the bouncing criterion\n"
+            "T_1 > W_ad (Eq. cond), the sticking fraction 1 - exp(-W_ad/T_1), the\n"
+            "relaxation time tau = 1/(2 gamma_1) and the critical diameter sigma_c at which\n"
+            "T_1 = W_ad, searched between disk.sigma_c_min_m and disk.sigma_c_max_m\n"
+            "(sigma_c_status: 0 found, -1 every size bounces, 1 every size sticks, 2 several\n"
+            "crossings, the smallest reported, 3 none where the restitution model holds;\n"
+            "sigma_c_outside: searched sizes outside the model's range). W_ad is the\n"
+            "threshold energy of material.adhesion; sigma_c_<model>_m and the band\n"
+            "sigma_c_band_min_m .. max_m over the models and the materials {the scene's,\n"
+            "silica, water_ice} (docs/sticking.md). mixture.kmax defaults to 1 here.",
+    .options = dg_args_h5,
+    .outputs = 1,
+    .prefix = "dustgas",
+    .out_prefix = "dustgas: estimate",
+    .write = write_h5,
+};

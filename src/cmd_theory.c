@@ -1,4 +1,5 @@
-/* cmd_theory.c: the kinetic-theory subcommands: steady, evolve, eps. */
+/* cmd_theory.c: the kinetic-theory engines steady and evolve with their commands' hooks
+ * (dg_command_steady, dg_command_evolve: -o; the driver is command.c), and the eps subcommand. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,9 +21,8 @@ struct theory {
   struct dg_scene rs;
 };
 
-static int build(const struct dg_scene *s, struct theory *t) {
+static int build_parts(const struct dg_scene *s, struct theory *t) {
   int st;
-  memset(t, 0, sizeof *t);
   if ((t->disk = dg_disk_mode(s))) {
     if ((st = dg_disk_create(&t->d, s))) return st;
     if ((st = dg_disk_mixture(&t->d, s, &t->mx, &t->r))) {
@@ -46,10 +46,20 @@ static int build(const struct dg_scene *s, struct theory *t) {
   return st;
 }
 
+/* The theory of scene s, allocated (the scene it holds is large); NULL on failure. */
+static int build(const struct dg_scene *s, struct theory **tp) {
+  struct theory *t = *tp = calloc(1, sizeof *t);
+  int st = t ? build_parts(s, t) : dg_error_set(DG_EFAIL, "out of memory");
+  if (st) free(t), *tp = NULL;
+  return st;
+}
+
 static void theory_free(struct theory *t) {
+  if (!t) return;
   dg_restitution_free(&t->r);
   dg_mixture_free(&t->mx);
   dg_disk_free(&t->d);
+  free(t);
 }
 
 /* Eq. epsx as a series holds for s <= r->s_valid. s at the thermal normal speed of a monomer
@@ -72,25 +82,36 @@ static void warn_validity(struct dg_record *rec, const struct dg_mixture *mx,
 #define DG_STEADY_LAYOUT 1
 #define DG_STEADY_NOTE_K 2000 /* from here a Newton iteration takes seconds: say so first */
 
-/* A line on stderr after each Newton iteration of a large full system. */
+/* The progress of this thread's run, for the solvers' progress functions: dustgas.h's
+ * dg_steady_params and dg_evolve_params take a function without a user pointer, so the run
+ * sets this for the duration of the solver's call (and only then). */
+static _Thread_local const struct dg_progress *solver_progress;
+
+/* A line after each Newton iteration of a large full system, and of its Sonine system. */
 static void steady_progress(int iterations, double residual, double wall_s) {
-  fprintf(stderr, "dustgas steady: Newton iteration %d, residual %.3g, %.1f s\n", iterations,
-          residual, wall_s);
+  dg_progress_say(solver_progress, DG_PROGRESS_LINE, "dustgas steady: Newton iteration %d, "
+                  "residual %.3g, %.1f s", iterations, residual, wall_s);
 }
 static void sonine_progress(int iterations, double residual, double wall_s) {
-  fprintf(stderr, "dustgas steady: Sonine Newton iteration %d, residual %.3g, %.1f s\n",
-          iterations, residual, wall_s);
+  dg_progress_say(solver_progress, DG_PROGRESS_LINE, "dustgas steady: Sonine Newton iteration "
+                  "%d, residual %.3g, %.1f s", iterations, residual, wall_s);
 }
 
 /* steady -o: the sticking matrix and the bins, handed by the run to the command for the
- * HDF5 file (NULL: nobody asks, as for a sweep's points). */
+ * HDF5 file. */
 struct steady_kept {
   struct dg_sticking st; /* K = 0: no matrix (a reduced-unit scene, or output.full = 0) */
   struct dg_disk d;
   double *T_eff_K;       /* K x K, T_eff of each pair in K */
   double *T_K;           /* K, the bins' T_k in K (as the table's T_K) */
 };
-static _Thread_local struct steady_kept *steady_keep;
+/* The output state of the steady command (io->out): -o asks the run for the matrices, one
+ * steady_kept a radius of a radial profile (R radii), else one. */
+struct steady_out {
+  int h5;                   /* 1: -o was given */
+  struct steady_kept *kept; /* filled by the run when h5 */
+  int R;
+};
 
 /* T_eff of bins k, i in K (a bin with itself: T_k exactly) from the reduced T. */
 static double T_eff_K(const struct dg_disk *d, const double *T, int k, int i) {
@@ -137,9 +158,10 @@ static void pair_table(struct dg_record *rec, const struct theory *t, const doub
 }
 
 /* Disk units: the sticking matrix of the bins at the steady T_k (sticking.h), its summary as
- * scalars and the table (of bins, or of pairs with output.pairs = 1). With steady_keep set,
- * the matrix and the bins move there. */
-static int disk_sticking(struct dg_record *rec, struct theory *t, const double *T) {
+ * scalars and the table (of bins, or of pairs with output.pairs = 1). With `keep`, the matrix
+ * and the bins move there. */
+static int disk_sticking(struct dg_record *rec, struct theory *t, const double *T,
+                         struct steady_kept *keep) {
   const struct dg_disk *d = &t->d;
   int K = t->mx.K;
   double *TJ = malloc(K * sizeof *TJ);
@@ -155,14 +177,14 @@ static int disk_sticking(struct dg_record *rec, struct theory *t, const double *
     dg_record_num(rec, "f_stick_collisions", sum.f_stick_collisions);
     dg_record_num(rec, "sigma_stick_self_m", sum.sigma_stick_self_m);
     (t->rs.output.pairs ? pair_table : disk_table)(rec, t, T, &sm);
-    if (steady_keep && (!(steady_keep->T_eff_K = malloc((size_t)K * K * sizeof(double))) ||
-                        !(steady_keep->T_K = malloc((size_t)K * sizeof(double)))))
+    if (keep && (!(keep->T_eff_K = malloc((size_t)K * K * sizeof(double))) ||
+                 !(keep->T_K = malloc((size_t)K * sizeof(double)))))
       st = dg_error_set(DG_EFAIL, "out of memory");
-    if (steady_keep && !st) {
-      for (int k = 0; k < K; k++) steady_keep->T_K[k] = T[k] * d->T_g_K;
+    if (keep && !st) {
+      for (int k = 0; k < K; k++) keep->T_K[k] = T[k] * d->T_g_K;
       for (int k = 0; k < K; k++)
-        for (int i = 0; i < K; i++) steady_keep->T_eff_K[(size_t)k * K + i] = T_eff_K(d, T, k, i);
-      steady_keep->st = sm, steady_keep->d = t->d;
+        for (int i = 0; i < K; i++) keep->T_eff_K[(size_t)k * K + i] = T_eff_K(d, T, k, i);
+      keep->st = sm, keep->d = t->d;
       memset(&t->d, 0, sizeof t->d);
     } else {
       dg_sticking_free(&sm);
@@ -172,13 +194,15 @@ static int disk_sticking(struct dg_record *rec, struct theory *t, const double *
   return st;
 }
 
-static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
-  static _Thread_local struct theory t;
+/* The steady state of one scene; `keep`: the sticking matrix moves there (steady -o). */
+static int steady_one(const struct dg_scene *s0, struct dg_record *rec, struct steady_kept *keep,
+                      const struct dg_progress *progress) {
+  struct theory *t;
   int st = build(s0, &t);
   if (st) return st;
-  const struct dg_scene *s = &t.rs;
-  struct dg_mixture mx = t.mx;
-  struct dg_restitution r = t.r;
+  const struct dg_scene *s = &t->rs;
+  struct dg_mixture mx = t->mx;
+  struct dg_restitution r = t->r;
   double *T = NULL, *y = NULL, residual = NAN, t0 = dg_wall_seconds(), T1s = NAN, son_res = NAN;
   int iterations = 0, son_it = 0, sonine = s->theory.closure == DG_CLOSURE_SONINE;
   /* viscoelastic: b depends on T1, so the cubic is evaluated with b(T1) of EqT1's root */
@@ -187,23 +211,26 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
   double b = dg_b_of_T1(&mx, &r, r.varies ? T1s : mx.T_g), x = dg_cubic_root(b);
   double t1 = dg_wall_seconds();
   if (s->output.full && mx.K >= DG_STEADY_NOTE_K)
-    fprintf(stderr, "dustgas steady: the full system of K = %d species: a dense %.3g GB "
-            "Jacobian, about %.3g Gflop a Newton iteration (LU), up to steady.max_iter = %d "
-            "iterations (docs/input.md, limits)\n",
-            mx.K, 8e-9 * mx.K * mx.K, 2.0 / 3 * 1e-9 * mx.K * mx.K * (double)mx.K,
-            s->steady.max_iter);
+    dg_progress_say(progress, DG_PROGRESS_LINE, "dustgas steady: the full system of K = %d "
+                    "species: a dense %.3g GB Jacobian, about %.3g Gflop a Newton iteration "
+                    "(LU), up to steady.max_iter = %d iterations (docs/input.md, limits)",
+                    mx.K, 8e-9 * mx.K * mx.K, 2.0 / 3 * 1e-9 * mx.K * mx.K * (double)mx.K,
+                    s->steady.max_iter);
   if (sonine && mx.K >= DG_STEADY_NOTE_K)
-    fprintf(stderr, "dustgas steady: then the Sonine system of 2K = %d unknowns: a dense %.3g GB "
-            "Jacobian, about %.3g Gflop a Newton iteration (LU)\n", 2 * mx.K,
-            32e-9 * mx.K * mx.K, 16.0 / 3 * 1e-9 * mx.K * mx.K * (double)mx.K);
+    dg_progress_say(progress, DG_PROGRESS_LINE, "dustgas steady: then the Sonine system of 2K = "
+                    "%d unknowns: a dense %.3g GB Jacobian, about %.3g Gflop a Newton iteration "
+                    "(LU)", 2 * mx.K, 32e-9 * mx.K * mx.K,
+                    16.0 / 3 * 1e-9 * mx.K * mx.K * (double)mx.K);
   if (s->output.full) {
     if (!(T = malloc(mx.K * sizeof *T))) {
       st = dg_error_set(DG_EFAIL, "out of memory");
       goto done;
     }
     struct dg_steady_params sp = s->steady;
-    if (mx.K >= DG_STEADY_NOTE_K) sp.progress = steady_progress;
+    if (progress && mx.K >= DG_STEADY_NOTE_K) sp.progress = steady_progress;
+    solver_progress = progress;
     st = dg_steady_full(&mx, &r, &sp, T, &iterations, &residual);
+    solver_progress = NULL;
     if (st) goto done;
   }
   double t2 = dg_wall_seconds();
@@ -214,13 +241,16 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
     }
     memcpy(y, T, mx.K * sizeof *T);
     struct dg_steady_params sp = s->steady;
-    sp.progress = mx.K >= DG_STEADY_NOTE_K ? sonine_progress : NULL;
-    if ((st = dg_sonine_steady(&mx, r.epsilon, &sp, y, &son_it, &son_res))) goto done;
+    sp.progress = progress && mx.K >= DG_STEADY_NOTE_K ? sonine_progress : NULL;
+    solver_progress = progress;
+    st = dg_sonine_steady(&mx, r.epsilon, &sp, y, &son_it, &son_res);
+    solver_progress = NULL;
+    if (st) goto done;
   }
   double t3 = dg_wall_seconds();
   dg_record_text(rec, "restitution", r.name);
   dg_record_num(rec, "K", mx.K);
-  if (t.disk) dg_disk_record_units(rec, &t.d, &r);
+  if (t->disk) dg_disk_record_units(rec, &t->d, &r);
   dg_record_num(rec, "T_g", mx.T_g);
   dg_record_num(rec, "gamma_1", mx.gamma[0]);
   warn_validity(rec, &mx, &r, s->output.full ? T[0] : T1s);
@@ -247,9 +277,9 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
       dg_record_num(rec, "a2_1_sonine", y[mx.K]);
       dg_record_num(rec, "wall_sonine_s", t3 - t2);
     }
-    if (t.disk) {
-      dg_record_num(rec, "T1_K", T[0] * t.d.T_g_K);
-      st = disk_sticking(rec, &t, T);
+    if (t->disk) {
+      dg_record_num(rec, "T1_K", T[0] * t->d.T_g_K);
+      st = disk_sticking(rec, t, T, keep);
       goto done;
     }
     dg_record_column(rec, "k", "%.17g", 0);
@@ -270,32 +300,32 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec) {
   }
 done:
   free(T), free(y);
-  theory_free(&t);
+  theory_free(t);
   return st;
 }
 
 /* A radial profile (disk.radii_AU): the steady state at each radius, the scene's at
  * disk.r_AU = r, the same computation as one run there. The record: scalars radii, K and the
  * first radius' words (restitution, preset, adhesion, ...), and a row a radius of r_AU T_g_K
- * n_g_m3 T1_K and the sticking summary. With steady_keep set (an array of radii), each
- * radius' matrices move to its element. */
-static int steady_profile(const struct dg_scene *s0, struct dg_record *rec) {
-  static _Thread_local struct dg_scene sr;
+ * n_g_m3 T1_K and the sticking summary. With `keep` (an array of radii), each radius'
+ * matrices move to its element. */
+static int steady_profile(const struct dg_scene *s0, struct dg_record *rec,
+                          struct steady_kept *keep, const struct dg_progress *progress) {
   static const char *const cols[] = {"r_AU", "T_g_K", "n_g_m3", "T1_K", "bounce_pair_fraction",
                                      "bounce_collision_fraction", "f_stick_collisions",
                                      "sigma_stick_self_m"};
   enum { NC = sizeof cols / sizeof *cols };
-  struct steady_kept *keep = steady_keep;
   int R = s0->disk.nradii, st = DG_OK;
+  struct dg_scene *sr = malloc(sizeof *sr);
+  if (!sr) return dg_error_set(DG_EFAIL, "out of memory");
   dg_record_num(rec, "radii", R);
   for (int c = 0; c < NC; c++) dg_record_column(rec, cols[c], "%.17g", 0);
   for (int j = 0; j < R && !st; j++) {
-    sr = *s0;
-    sr.disk.r_AU = s0->disk.radii[j], sr.disk.nradii = 0;
+    *sr = *s0;
+    sr->disk.r_AU = s0->disk.radii[j], sr->disk.nradii = 0;
     struct dg_record one;
     dg_record_init(&one, rec->command, s0);
-    steady_keep = keep ? &keep[j] : NULL;
-    st = steady_one(&sr, &one);
+    st = steady_one(sr, &one, keep ? &keep[j] : NULL, progress);
     double row[NC] = {s0->disk.radii[j]};
     for (int i = 0; !st && i < one.nscalar; i++) {
       const struct dg_record_scalar *x = &one.scalar[i];
@@ -307,34 +337,43 @@ static int steady_profile(const struct dg_scene *s0, struct dg_record *rec) {
     if (!st) dg_record_row(rec, row);
     dg_record_free(&one);
   }
-  steady_keep = keep;
+  free(sr);
   return st;
 }
 
-int dg_engine_steady(const struct dg_scene *s0, struct dg_record *rec) {
-  return s0->disk.nradii ? steady_profile(s0, rec) : steady_one(s0, rec);
+/* With io->out (steady -o: struct steady_out), the matrices are kept there for the file. */
+int dg_engine_steady(const struct dg_scene *s0, struct dg_record *rec,
+                     const struct dg_engine_io *io) {
+  const struct dg_progress *progress = io ? io->progress : NULL;
+  struct steady_out *out = io && io->out && ((struct steady_out *)io->out)->h5 ? io->out : NULL;
+  int R = s0->disk.nradii;
+  if (out && !(out->kept = calloc(R ? R : 1, sizeof *out->kept)))
+    return dg_error_set(DG_EFAIL, "out of memory");
+  if (out) out->R = R;
+  struct steady_kept *keep = out ? out->kept : NULL;
+  return R ? steady_profile(s0, rec, keep, progress) : steady_one(s0, rec, keep, progress);
 }
 
-/* Progress of a run over 2 s on stderr: the evolve command only (not a sweep's points). */
-static int show_progress, progress_shown;
+/* A status after each second of a run over 2 s (the evolve command; not a sweep's points). */
 static void evolve_progress(double t, double t_end, unsigned long steps, double wall_s) {
-  progress_shown = 1;
-  fprintf(stderr, "\revolve: t = %.4g / %.4g (%4.1f%%), %lu steps, %.0f s   ", t, t_end,
-          100 * t / t_end, steps, wall_s);
+  dg_progress_say(solver_progress, DG_PROGRESS_STATUS, "evolve: t = %.4g / %.4g (%4.1f%%), %lu "
+                  "steps, %.0f s", t, t_end, 100 * t / t_end, steps, wall_s);
 }
 
-int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
+int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec,
+                     const struct dg_engine_io *io) {
   if (dg_stepper_implicit(s0->evolve.stepper) < 0)
     return dg_error_set(DG_EINPUT, "%s: unknown stepper '%s' (auto rk8pd rkf45 rkck rk4 "
                         "msadams rk2imp rk4imp bsimp msbdf)", dg_scene_where(s0, "evolve.stepper"),
                         s0->evolve.stepper);
-  static _Thread_local struct theory th;
+  const struct dg_progress *progress = io ? io->progress : NULL;
+  struct theory *th;
   int st = build(s0, &th);
   if (st) return st;
-  const struct dg_scene *s = &th.rs;
-  struct dg_mixture mx = th.mx;
-  struct dg_restitution r = th.r;
-  double tu = th.disk ? th.d.time_s : 1, Tu = th.disk ? th.d.T_g_K : 1; /* SI columns */
+  const struct dg_scene *s = &th->rs;
+  struct dg_mixture mx = th->mx;
+  struct dg_restitution r = th->r;
+  double tu = th->disk ? th->d.time_s : 1, Tu = th->disk ? th->d.T_g_K : 1; /* SI columns */
   int nt = s->evolve.samples, done = 0, nsel = 0, *sel = NULL;
   unsigned long steps = 0;
   int sonine = s->theory.closure == DG_CLOSURE_SONINE, ny = sonine ? 2 * mx.K : mx.K;
@@ -353,13 +392,15 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
   for (int k = 0; k < mx.K; k++)
     if (dg_scene_species_selected(s, k + 1)) sel[nsel++] = k;
   struct dg_evolve_params ep = s->evolve;
-  ep.progress = show_progress ? evolve_progress : NULL;
+  ep.progress = progress ? evolve_progress : NULL;
   ep.sonine = sonine;
   const char *stepper = dg_stepper_choose(&mx, &r, &ep);
   double t0 = dg_wall_seconds();
+  solver_progress = progress;
   st = dg_evolve(&mx, &r, &ep, nt, t, T, &done, &steps);
+  solver_progress = NULL;
   double t1 = dg_wall_seconds();
-  if (progress_shown) fprintf(stderr, "\n");
+  dg_progress_say(progress, DG_PROGRESS_END, "%s", "");
   if (st && r.varies && isfinite(r.s_valid)) { /* the likeliest cause: the series' range */
     double sth = dg_restitution_s_thermal(&r, fmax(ep.T0, mx.T_g), mx.m[0]);
     if (sth > r.s_valid) {
@@ -374,8 +415,8 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
   dg_record_text(rec, "restitution", r.name);
   dg_record_text(rec, "stepper", stepper);
   dg_record_num(rec, "steps", (double)steps);
-  if (th.disk) {
-    dg_disk_record_units(rec, &th.d, &r);
+  if (th->disk) {
+    dg_disk_record_units(rec, &th->d, &r);
     dg_record_num(rec, "t_stop_s", t[done - 1] * tu);
   } else {
     dg_record_num(rec, "t_stop", t[done - 1]);
@@ -384,10 +425,10 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
   double T1max = 0;
   for (int j = 0; j < done; j++) T1max = fmax(T1max, T[(size_t)j * ny]);
   warn_validity(rec, &mx, &r, T1max);
-  dg_record_column(rec, th.disk ? "t_s" : "t", "%.17g", 0);
+  dg_record_column(rec, th->disk ? "t_s" : "t", "%.17g", 0);
   for (int c = 0; c < nsel; c++) {
     char name[32];
-    snprintf(name, sizeof name, th.disk ? "T_%d_K" : "T_%d", sel[c] + 1);
+    snprintf(name, sizeof name, th->disk ? "T_%d_K" : "T_%d", sel[c] + 1);
     dg_record_column(rec, name, "%.17g", sel[c] + 1);
   }
   for (int c = 0; sonine && c < nsel; c++) {
@@ -403,7 +444,7 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec) {
   }
 done:
   free(t), free(T), free(sel), free(row);
-  theory_free(&th);
+  theory_free(th);
   return st;
 }
 
@@ -553,75 +594,67 @@ static int write_steady_h5(const char *path, const struct dg_record *rec,
   return st;
 }
 
-/* steady and evolve: parse, load, check, run the engine, write -o, print. */
-static int theory_command(const char *name, const char *const *options, const char *help,
-                          int argc, char **argv) {
-  const struct dg_engine *e = dg_engine_find(name);
-  struct dg_args a;
-  static struct dg_scene s;
-  int st = dg_args_parse(&a, argc, argv, options);
-  if (!st && a.help) {
-    dg_args_help(name, options, help, e->sections);
-    return 0;
+/* steady: -o asks the run for the matrices (struct steady_out). */
+static int steady_setup(void *out, const struct dg_args *a) {
+  ((struct steady_out *)out)->h5 = a->out != NULL;
+  return DG_OK;
+}
+
+static int steady_write(void *out, const struct dg_args *a, const struct dg_record *rec) {
+  const struct steady_out *o = out;
+  return a->out ? write_steady_h5(a->out, rec, o->kept, o->R) : DG_OK;
+}
+
+static void steady_release(void *out) {
+  struct steady_out *o = out;
+  for (int j = 0; o->kept && j < (o->R ? o->R : 1); j++) {
+    dg_sticking_free(&o->kept[j].st);
+    dg_disk_free(&o->kept[j].d);
+    free(o->kept[j].T_eff_K), free(o->kept[j].T_K);
   }
-  if (!st && a.out) st = dg_output_check(a.out);
-  if (!st && (st = dg_args_scene(&a, &s))) return st; /* dg_args_scene printed the message */
-  if (!st) st = e->require(&s);
-  struct dg_record rec;
-  dg_record_init(&rec, name, &s);
-  show_progress = 1;
-  int steady = !strcmp(name, "steady");
-  static struct steady_kept one;
-  int R = steady && !st ? s.disk.nradii : 0; /* a radial profile: one kept a radius */
-  struct steady_kept *kept = R ? calloc(R, sizeof *kept) : &one;
-  if (!kept) st = dg_error_set(DG_EFAIL, "out of memory");
-  if (steady && a.out) steady_keep = kept;
-  if (!st) st = e->run(&s, &rec);
-  steady_keep = NULL;
-  if (!st && rec.note[0]) fprintf(stderr, "dustgas %s: %s\n", name, rec.note);
-  if (!st && a.out)
-    st = steady ? write_steady_h5(a.out, &rec, kept, R) : write_temperature_h5(a.out, &rec);
-  if (!st) st = dg_record_write(stdout, &rec);
-  if (st) fprintf(stderr, "dustgas %s: %s\n", name, dg_error_message());
-  dg_record_free(&rec);
-  for (int j = 0; kept && j < (R ? R : 1); j++) {
-    dg_sticking_free(&kept[j].st);
-    dg_disk_free(&kept[j].d);
-    free(kept[j].T_eff_K), free(kept[j].T_K);
-    kept[j].T_eff_K = kept[j].T_K = NULL;
-  }
-  if (R) free(kept);
-  return st;
+  free(o->kept);
 }
 
-static const char *const h5_options[] = {"-o OUT.h5", NULL};
-
-int dg_cmd_steady(int argc, char **argv) {
-  return theory_command("steady", h5_options,
-                        "Steady states of the temperature equations: the cubic (Eq. x) with b "
-                        "at\nequipartition, the single equation EqT1 with b = b(T_1), and the "
-                        "full\nK-species system (Eq. Tsteady) by Newton's method. Writes '# name "
-                        "= value'\nscalars (b, B = T1/T_g, T1_cubic, T1_single, iterations, "
-                        "residual, wall_s)\nand a table k n_k T_k T_k_over_T_g for the full "
-                        "system. A disk scene (grain\nsizes in metres) writes the bins in SI and "
-                        "the sticking matrix at the full\nsystem's T_k (docs/sticking.md): "
-                        "columns W_ad_self_J f_stick_self bounce_self,\nscalars "
-                        "bounce_pair_fraction bounce_collision_fraction f_stick_collisions\n"
-                        "sigma_stick_self_m; output.pairs = 1: a table of the pairs k <= i "
-                        "instead.\nWith -o, an HDF5 file: the scalars as attributes, the table, "
-                        "and\nsticking/{f_stick,W_ad_J,T_eff_K}[k][i], sticking/{sigma_m,m_kg}.",
-                        argc, argv);
+static int evolve_write(void *out, const struct dg_args *a, const struct dg_record *rec) {
+  (void)out;
+  return a->out ? write_temperature_h5(a->out, rec) : DG_OK;
 }
 
-int dg_cmd_evolve(int argc, char **argv) {
-  return theory_command("evolve", h5_options,
-                        "Integrate the temperature equations, Eq. sys, from T_k(0) = evolve.T0 "
-                        "with a\nGSL odeiv2 stepper (implicit ones get the analytic Jacobian). "
-                        "Writes a table\nt T_k... at the sample times (stdout) and, with -o, an "
-                        "HDF5 file with\nobservables/temperature/{time,value,species}, "
-                        "value[t][k].",
-                        argc, argv);
-}
+const struct dg_command dg_command_steady = {
+    .help = "Steady states of the temperature equations: the cubic (Eq. x) with b "
+            "at\nequipartition, the single equation EqT1 with b = b(T_1), and the "
+            "full\nK-species system (Eq. Tsteady) by Newton's method. Writes '# name "
+            "= value'\nscalars (b, B = T1/T_g, T1_cubic, T1_single, iterations, "
+            "residual, wall_s)\nand a table k n_k T_k T_k_over_T_g for the full "
+            "system. A disk scene (grain\nsizes in metres) writes the bins in SI and "
+            "the sticking matrix at the full\nsystem's T_k (docs/sticking.md): "
+            "columns W_ad_self_J f_stick_self bounce_self,\nscalars "
+            "bounce_pair_fraction bounce_collision_fraction f_stick_collisions\n"
+            "sigma_stick_self_m; output.pairs = 1: a table of the pairs k <= i "
+            "instead.\nWith -o, an HDF5 file: the scalars as attributes, the table, "
+            "and\nsticking/{f_stick,W_ad_J,T_eff_K}[k][i], sticking/{sigma_m,m_kg}.",
+    .options = dg_args_h5,
+    .outputs = 1,
+    .prefix = "dustgas steady",
+    .out_prefix = "dustgas steady",
+    .out_size = sizeof(struct steady_out),
+    .setup = steady_setup,
+    .write = steady_write,
+    .release = steady_release,
+};
+
+const struct dg_command dg_command_evolve = {
+    .help = "Integrate the temperature equations, Eq. sys, from T_k(0) = evolve.T0 "
+            "with a\nGSL odeiv2 stepper (implicit ones get the analytic Jacobian). "
+            "Writes a table\nt T_k... at the sample times (stdout) and, with -o, an "
+            "HDF5 file with\nobservables/temperature/{time,value,species}, "
+            "value[t][k].",
+    .options = dg_args_h5,
+    .outputs = 1,
+    .prefix = "dustgas evolve",
+    .out_prefix = "dustgas evolve",
+    .write = evolve_write,
+};
 
 /* eps against the normal impact speed v_n of the monomer pair, s = sqrt(akappa) v_n^(1/10):
  * the series (Eq. epsx) beside the exact contact solution, and where the series is valid. */

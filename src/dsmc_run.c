@@ -367,7 +367,7 @@ int dg_dsmc_run(const struct dg_scene *s0, const struct dg_dsmc_run_opts *o,
       res->sample_s += c - b, b = c;
     }
     if (o->progress && b - last_pr > 0.5) {
-      o->progress(d, s->dsmc.t_end, wall_before + b - w0);
+      o->progress(o->progress_user, d, s->dsmc.t_end, wall_before + b - w0);
       last_pr = b;
     }
     if (ck && b - last_ck > o->checkpoint_every && res->next < nsub) {

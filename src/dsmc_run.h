@@ -26,8 +26,9 @@ struct dg_dsmc_run_opts {
   const char *checkpoint;      /* resume from it if it exists, write it; NULL: none */
   double checkpoint_every;     /* wall seconds between checkpoints */
   volatile sig_atomic_t *stop; /* the run stops (checkpointed) when *stop becomes nonzero */
-  /* called about every half second of wall time when not NULL */
-  void (*progress)(const struct dg_dsmc *d, double t_end, double elapsed_s);
+  /* called about every half second of wall time when not NULL, with progress_user */
+  void (*progress)(void *user, const struct dg_dsmc *d, double t_end, double elapsed_s);
+  void *progress_user;
   const struct dg_dsmc_opts *engine; /* NULL: defaults, pair counts from output.pair_counts */
 };
 

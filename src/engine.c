@@ -1,10 +1,13 @@
-/* engine.c: the engine table (engine.h). Adding an engine is adding one entry here and its
- * run function (docs/engines.md). */
+/* engine.c: the engine table (engine.h). Adding an engine is adding one entry here, its run
+ * function and its command's hooks (docs/engines.md). */
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "astro.h"
 #include "disk.h"
+#include "commands.h"
 #include "engine.h"
 
 /* A theory scene in reduced units, or in disk units (disk.h) with its own keys; [disk] and
@@ -128,15 +131,30 @@ static int require_dsmc(const struct dg_scene *s) {
 }
 
 const struct dg_engine dg_engines[] = {
-    {"estimate", "disk material mixture collisions", require_estimate, dg_engine_estimate, 0},
-    {"steady", "mixture collisions gas disk material output theory steady", require_steady,
-     dg_engine_steady, 1},
-    {"evolve", "mixture collisions gas disk material output theory evolve", require_evolve,
-     dg_engine_evolve, 1},
-    {"dsmc", "mixture,collisions,gas,disk,material,dsmc,output", require_dsmc, dg_engine_dsmc,
-     1},
-    {NULL, NULL, NULL, NULL, 0},
+    {"estimate", "SI estimate for a disk: T_1, W_ad, bounce/stick, critical size, tau",
+     "disk material mixture collisions", require_estimate, dg_engine_estimate, 0,
+     &dg_command_estimate},
+    {"steady", "steady states: the cubic (Eq. x), EqT1 and the full K-species system",
+     "mixture collisions gas disk material output theory steady", require_steady,
+     dg_engine_steady, 1, &dg_command_steady},
+    {"evolve", "integrate the temperature equations, Eq. sys, with GSL odeiv2",
+     "mixture collisions gas disk material output theory evolve", require_evolve,
+     dg_engine_evolve, 1, &dg_command_evolve},
+    {"dsmc", "Direct Simulation Monte Carlo of the mixture and the gas thermostat",
+     "mixture,collisions,gas,disk,material,dsmc,output", require_dsmc, dg_engine_dsmc, 1,
+     &dg_command_dsmc},
+    {NULL, NULL, NULL, NULL, NULL, 0, NULL},
 };
+
+void dg_progress_say(const struct dg_progress *p, int kind, const char *fmt, ...) {
+  if (!p) return;
+  char text[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(text, sizeof text, fmt, ap);
+  va_end(ap);
+  p->report(p->user, kind, text);
+}
 
 const struct dg_engine *dg_engine_find(const char *name) {
   for (const struct dg_engine *e = dg_engines; e->name; e++)

@@ -6,18 +6,47 @@
 #include "dustgas.h"
 #include "record.h"
 
-/* One engine: its name, the scene sections it reads (for --help), the check of the keys it
- * requires (DG_EINPUT naming the first missing key, through dg_scene_fail), and the run that
- * fills a record from a scene. A run sets the message (dg_error_set) on failure and prints
- * nothing. A record may be filled even when the run fails (a DSMC run interrupted by
- * SIGINT: the samples so far); record->nscalar > 0 tells. */
+/* Progress of a long run for the user who waits. An engine prints nothing: it hands its
+ * progress to the callback the command installs (command.c); a sweep's point installs none,
+ * and stays quiet. */
+enum {
+  DG_PROGRESS_LINE,   /* a line of its own (text without its newline) */
+  DG_PROGRESS_STATUS, /* a status the next one replaces, rewritten in place */
+  DG_PROGRESS_END     /* the run is over: a status line shown is closed */
+};
+struct dg_progress {
+  void (*report)(void *user, int kind, const char *text);
+  void *user;
+  int tty; /* 1: the reader is a terminal, where a status can be rewritten in place */
+};
+/* Format and report to p (NULL: nothing). */
+void dg_progress_say(const struct dg_progress *p, int kind, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* What a command hands a run besides the scene; a sweep's point hands NULL (no progress, no
+ * outputs beyond the record). */
+struct dg_engine_io {
+  const struct dg_progress *progress; /* NULL: quiet */
+  void *out; /* the engine's outputs beyond the record that the command's options ask for
+                (its struct, zeroed, of the command's out_size bytes: commands.h); NULL: none */
+};
+
+struct dg_command; /* the engine's command: help, options and their hooks (commands.h) */
+
+/* One engine: its name, the summary of its subcommand, the scene sections it reads (for
+ * --help), the check of the keys it requires (DG_EINPUT naming the first missing key, through
+ * dg_scene_fail), and the run that fills a record from a scene. A run sets the message
+ * (dg_error_set) on failure and prints nothing. A record may be filled even when the run
+ * fails (a DSMC run interrupted by SIGINT: the samples so far); record->nscalar > 0 tells. */
 struct dg_engine {
   const char *name;
+  const char *summary;
   const char *sections;
   int (*require)(const struct dg_scene *s);
-  int (*run)(const struct dg_scene *s, struct dg_record *r);
+  int (*run)(const struct dg_scene *s, struct dg_record *r, const struct dg_engine_io *io);
   int row_all; /* 1: no column of its table is named as one of its scalars, so a sweep can
                   collect every row (sweep.row = all; test_engine checks it) */
+  const struct dg_command *command;
 };
 
 /* The engine table (engine.c), ended by an entry with name NULL. */
@@ -27,9 +56,10 @@ const struct dg_engine *dg_engine_find(const char *name);
 /* "estimate, steady, evolve, dsmc" (the names joined by `sep`), for messages and help. */
 const char *dg_engine_names(const char *sep);
 
-/* The runs (cmd_estimate.c, cmd_theory.c, cmd_dsmc.c). */
-int dg_engine_estimate(const struct dg_scene *s, struct dg_record *r);
-int dg_engine_steady(const struct dg_scene *s, struct dg_record *r);
-int dg_engine_evolve(const struct dg_scene *s, struct dg_record *r);
-int dg_engine_dsmc(const struct dg_scene *s, struct dg_record *r);
+/* The runs (cmd_estimate.c, cmd_theory.c, cmd_dsmc.c), with their commands' hooks there. */
+int dg_engine_estimate(const struct dg_scene *s, struct dg_record *r,
+                       const struct dg_engine_io *io);
+int dg_engine_steady(const struct dg_scene *s, struct dg_record *r, const struct dg_engine_io *io);
+int dg_engine_evolve(const struct dg_scene *s, struct dg_record *r, const struct dg_engine_io *io);
+int dg_engine_dsmc(const struct dg_scene *s, struct dg_record *r, const struct dg_engine_io *io);
 #endif

@@ -1,22 +1,22 @@
-/* main.c: the dustgas command: subcommands, --help, --version. */
+/* main.c: the dustgas command: the subcommands (one an engine of engine.h, then eps and
+ * sweep), --help, --version. */
 #include <stdio.h>
 #include <string.h>
 
 #include "dustgas.h"
 #include "commands.h"
+#include "engine.h"
 
-static const struct dg_command commands[] = {
-    {"steady", "steady states: the cubic (Eq. x), EqT1 and the full K-species system",
-     dg_cmd_steady},
-    {"evolve", "integrate the temperature equations, Eq. sys, with GSL odeiv2", dg_cmd_evolve},
+/* The subcommands beyond the engines (engine.h's table gives the others). */
+static const struct {
+  const char *name, *summary;
+  int (*run)(int argc, char **argv); /* argv[0] is the subcommand name */
+} others[] = {
     {"eps", "restitution coefficient against impact speed (series and exact)", dg_cmd_eps},
-    {"dsmc", "Direct Simulation Monte Carlo of the mixture and the gas thermostat", dg_cmd_dsmc},
-    {"estimate", "SI estimate for a disk: T_1, W_ad, bounce/stick, critical size, tau",
-     dg_cmd_estimate},
     {"sweep", "expand a sweep manifest into a job table, run it, collect tables",
      dg_cmd_sweep},
 };
-#define NCOMMANDS (sizeof commands / sizeof commands[0])
+#define NOTHERS (sizeof others / sizeof others[0])
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -26,8 +26,9 @@ static void usage(FILE *f) {
           "Tables go to stdout as TSV ('# name = value' scalars, a header, rows);\n"
           "diagnostics to stderr. Exit status: 0 ok, 1 run failed, 2 bad input.\n\n"
           "subcommands:\n");
-  for (size_t i = 0; i < NCOMMANDS; i++)
-    fprintf(f, "  %-9s %s\n", commands[i].name, commands[i].summary);
+  for (const struct dg_engine *e = dg_engines; e->name; e++)
+    fprintf(f, "  %-9s %s\n", e->name, e->summary);
+  for (size_t i = 0; i < NOTHERS; i++) fprintf(f, "  %-9s %s\n", others[i].name, others[i].summary);
 }
 
 /* Every byte written to stdout must arrive: a failed write, flush or close is exit 1. */
@@ -55,8 +56,10 @@ static int run(int argc, char **argv) {
     printf("dustgas %s\n", dg_version);
     return 0;
   }
-  for (size_t i = 0; i < NCOMMANDS; i++)
-    if (!strcmp(argv[1], commands[i].name)) return commands[i].run(argc - 1, argv + 1);
+  const struct dg_engine *e = dg_engine_find(argv[1]);
+  if (e) return dg_command_run(e, argc - 1, argv + 1);
+  for (size_t i = 0; i < NOTHERS; i++)
+    if (!strcmp(argv[1], others[i].name)) return others[i].run(argc - 1, argv + 1);
   fprintf(stderr, "dustgas: unknown subcommand '%s' (try dustgas --help)\n", argv[1]);
   return DG_EINPUT;
 }

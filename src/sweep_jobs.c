@@ -270,7 +270,7 @@ int dg_sweep_run_point(const struct dg_engine *e, const char *dir, const struct 
   dg_record_init(&rec, e->name, s);
   int rc = dg_scene_load(s, base, j->naxis, ov);
   if (!rc) rc = e->require(s);
-  if (!rc) rc = e->run(s, &rec);
+  if (!rc) rc = e->run(s, &rec, NULL);
   char msg[512];
   snprintf(msg, sizeof msg, "%s", rc ? dg_error_message() : rec.note);
   /* temporary name and rename, without the fsync of dg_atomic_commit: a point file lost in

@@ -33,7 +33,7 @@ static inline int run_engine(const char *name, const struct dg_scene *s, struct 
   const struct dg_engine *e = dg_engine_find(name);
   dg_record_init(r, name, s);
   int st = e->require(s);
-  return st ? st : e->run(s, r);
+  return st ? st : e->run(s, r, NULL);
 }
 
 static inline double record_scalar(const struct dg_record *r, const char *name) {

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "commands.h"
 #include "engine.h"
 
 static void test_table(void) {
@@ -135,21 +136,21 @@ static int scene_text(struct dg_scene *s, const char *text) {
 /* engine.row_all says whether a sweep can collect every row: true only if no column of the
  * engine's table is named as one of its scalars. Each engine once on a small disk scene (the
  * record with the most columns: SI units, sticking per bin; estimate: one grain size). */
+static const char bins[] = "[mixture]\ndistribution = size_power\nsigma_min_m = 1e-8\n"
+                           "sigma_max_m = 1e-6\nbins = 3\n[disk]\nT_g_K = 100\n"
+                           "n_g_m3 = 1e14\n[collisions]\nepsilon = 0.5\n[evolve]\n"
+                           "t_end = 1e3\nsamples = 3\n[dsmc]\nN1 = 300\nt_end = 1e5\n"
+                           "samples = 3\nthreads = 1\n";
+static const char one[] = "[disk]\nT_g_K = 100\nn_g_m3 = 1e14\nsigma_m = 1e-6\n"
+                          "[collisions]\nepsilon = 0.5\n";
 static void test_row_all(void) {
-  static const char bins[] = "[mixture]\ndistribution = size_power\nsigma_min_m = 1e-8\n"
-                             "sigma_max_m = 1e-6\nbins = 3\n[disk]\nT_g_K = 100\n"
-                             "n_g_m3 = 1e14\n[collisions]\nepsilon = 0.5\n[evolve]\n"
-                             "t_end = 1e3\nsamples = 3\n[dsmc]\nN1 = 300\nt_end = 1e5\n"
-                             "samples = 3\nthreads = 1\n";
-  static const char one[] = "[disk]\nT_g_K = 100\nn_g_m3 = 1e14\nsigma_m = 1e-6\n"
-                            "[collisions]\nepsilon = 0.5\n";
   for (const struct dg_engine *e = dg_engines; e->name; e++) {
     static struct dg_scene s;
     int st = scene_text(&s, strcmp(e->name, "estimate") ? bins : one);
     struct dg_record r;
     dg_record_init(&r, e->name, &s);
     if (!st) st = e->require(&s);
-    if (!st) st = e->run(&s, &r);
+    if (!st) st = e->run(&s, &r, NULL);
     int clash = 0;
     for (int c = 0; c < r.ncol; c++)
       for (int k = 0; k < r.nscalar; k++) clash |= !strcmp(r.col[c].name, r.scalar[k].name);
@@ -161,9 +162,77 @@ static void test_row_all(void) {
   }
 }
 
+/* The first line of `path` that starts with `prefix` (newline removed) into buf, or "". */
+static const char *line_of(const char *path, const char *prefix, char *buf, size_t n) {
+  FILE *f = fopen(path, "r");
+  buf[0] = 0;
+  while (f && fgets(buf, (int)n, f))
+    if (!strncmp(buf, prefix, strlen(prefix))) break;
+    else buf[0] = 0;
+  if (f) fclose(f);
+  buf[strcspn(buf, "\n")] = 0;
+  return buf;
+}
+
+/* Every engine is wired to its subcommand: a summary for dustgas --help, a command with help,
+ * options and message prefixes, and the driver (dg_command_run, what main calls for an
+ * engine's name) runs it on a scene: exit 0, the record on stdout (its command, the table
+ * header of the engine's own run), and the -o file, an HDF5 file. */
+static void test_commands(void) {
+  for (const struct dg_engine *e = dg_engines; e->name; e++) {
+    const struct dg_command *c = e->command;
+    int hooks = e->summary && c && c->help && c->options && c->options[0] && c->prefix &&
+                c->out_prefix && (!c->out_size || c->release);
+    char scene[] = "/tmp/dg_test_engine_XXXXXX", out[] = "/tmp/dg_test_engine_XXXXXX";
+    char h5[64], stdout_path[80];
+    int fd = mkstemp(scene), fo = mkstemp(out);
+    const char *text = strcmp(e->name, "estimate") ? bins : one;
+    ssize_t n = (ssize_t)strlen(text);
+    int ok = fd >= 0 && fo >= 0 && write(fd, text, (size_t)n) == n;
+    if (fd >= 0) close(fd);
+    snprintf(h5, sizeof h5, "%s.h5", out);
+    snprintf(stdout_path, sizeof stdout_path, "%s", out);
+    /* stdout into the file `out` for the run */
+    fflush(stdout);
+    int saved = dup(1);
+    if (ok) dup2(fo, 1);
+    char *argv[] = {(char *)e->name, scene, "-o", h5, NULL};
+    int st = ok && hooks ? dg_command_run(e, 4, argv) : -1;
+    fflush(stdout);
+    dup2(saved, 1);
+    close(saved);
+    if (fo >= 0) close(fo);
+    /* the engine's own run, for its table's header */
+    static struct dg_scene s;
+    struct dg_record r;
+    int rs = dg_scene_load(&s, scene, 0, NULL);
+    dg_record_init(&r, e->name, &s);
+    if (!rs) rs = e->require(&s);
+    if (!rs) rs = e->run(&s, &r, NULL);
+    char want[1024] = "", got[1024], cmd[96], line[128];
+    for (int k = 0; !rs && k < r.ncol; k++)
+      snprintf(want + strlen(want), sizeof want - strlen(want), "%s%s", k ? "\t" : "", r.col[k].name);
+    snprintf(cmd, sizeof cmd, "# command = %s", e->name);
+    line_of(stdout_path, r.ncol ? r.col[0].name : "?", got, sizeof got);
+    line_of(stdout_path, "# command", line, sizeof line);
+    FILE *f = fopen(h5, "rb");
+    char sig[8] = "";
+    int is_h5 = f && fread(sig, 1, 8, f) == 8 && !memcmp(sig, "\211HDF\r\n\032\n", 8);
+    if (f) fclose(f);
+    char label[96];
+    snprintf(label, sizeof label, "%s: wired to its subcommand (dg_command_run)", e->name);
+    CHECK(hooks && st == 0 && !rs && !strcmp(line, cmd) && !strcmp(got, want) && is_h5, label,
+          "hooks %d, exit %d, '%s', header '%.60s' (want '%.60s'), -o HDF5 %d", hooks, st, line,
+          got, want, is_h5);
+    dg_record_free(&r);
+    unlink(scene), unlink(out), unlink(h5);
+  }
+}
+
 int main(void) {
   test_table();
   test_row_all();
+  test_commands();
   test_record();
   test_scene_failure();
   CHECK_DONE();
