@@ -177,12 +177,14 @@ static const char *line_of(const char *path, const char *prefix, char *buf, size
 /* Every engine is wired to its subcommand: a summary for dustgas --help, a command with help,
  * options and message prefixes, and the driver (dg_command_run, what main calls for an
  * engine's name) runs it on a scene: exit 0, the record on stdout (its command, the table
- * header of the engine's own run), and the -o file, an HDF5 file. */
+ * header of the engine's own run), and for a command with -o the file, an HDF5 file. */
 static void test_commands(void) {
   for (const struct dg_engine *e = dg_engines; e->name; e++) {
     const struct dg_command *c = e->command;
-    int hooks = e->summary && c && c->help && c->options && c->options[0] && c->prefix &&
-                c->out_prefix && (!c->out_size || c->release);
+    int hooks = e->summary && c && c->help && c->options && c->prefix && c->out_prefix &&
+                (!c->out_size || c->release);
+    int has_o = 0; /* the command takes -o FILE */
+    for (int k = 0; hooks && c->options[k]; k++) has_o |= !strncmp(c->options[k], "-o ", 3);
     char scene[] = "/tmp/dg_test_engine_XXXXXX", out[] = "/tmp/dg_test_engine_XXXXXX";
     char h5[64], stdout_path[80];
     int fd = mkstemp(scene), fo = mkstemp(out);
@@ -197,7 +199,7 @@ static void test_commands(void) {
     int saved = dup(1);
     if (ok) dup2(fo, 1);
     char *argv[] = {(char *)e->name, scene, "-o", h5, NULL};
-    int st = ok && hooks ? dg_command_run(e, 4, argv) : -1;
+    int st = ok && hooks ? dg_command_run(e, has_o ? 4 : 2, argv) : -1;
     fflush(stdout);
     dup2(saved, 1);
     close(saved);
@@ -221,9 +223,9 @@ static void test_commands(void) {
     if (f) fclose(f);
     char label[96];
     snprintf(label, sizeof label, "%s: wired to its subcommand (dg_command_run)", e->name);
-    CHECK(hooks && st == 0 && !rs && !strcmp(line, cmd) && !strcmp(got, want) && is_h5, label,
-          "hooks %d, exit %d, '%s', header '%.60s' (want '%.60s'), -o HDF5 %d", hooks, st, line,
-          got, want, is_h5);
+    CHECK(hooks && st == 0 && !rs && !strcmp(line, cmd) && !strcmp(got, want) && is_h5 == has_o,
+          label, "hooks %d, exit %d, '%s', header '%.60s' (want '%.60s'), -o %d: HDF5 %d", hooks,
+          st, line, got, want, has_o, is_h5);
     dg_record_free(&r);
     unlink(scene), unlink(out), unlink(h5);
   }
