@@ -21,8 +21,6 @@
 #include "commands.h"
 #include "engine.h"
 
-static const char *const drag_name[] = {"paper", "epstein_specular", "epstein_diffuse"};
-
 struct named { const char *name; double v; };
 
 static void put_all(struct dg_record *rec, const struct named *x, size_t n) {
@@ -90,8 +88,8 @@ static void put_scalars(struct dg_record *rec, const struct dg_scene *s,
       {"f_stick_pair", r->f_stick_pair},
   };
   put_all(rec, inputs, sizeof inputs / sizeof inputs[0]);
-  dg_record_text(rec, "drag", drag_name[s->disk.drag]);
-  dg_record_text(rec, "dust_to_gas_by", s->disk.dust_to_gas_by == DG_D2G_MASS ? "mass" : "number");
+  dg_record_text(rec, "drag", dg_drag_names[s->disk.drag]);
+  dg_record_text(rec, "dust_to_gas_by", dg_d2g_by_names[s->disk.dust_to_gas_by]);
   dg_record_text(rec, "preset", dg_preset_name[m->preset]);
   dg_record_text(rec, "adhesion", dg_adhesion_name[m->adhesion]);
   dg_disk_record_sizes(rec, s);

@@ -82,18 +82,12 @@ static void warn_validity(struct dg_record *rec, const struct dg_mixture *mx,
 #define DG_STEADY_LAYOUT 1
 #define DG_STEADY_NOTE_K 2000 /* from here a Newton iteration takes seconds: say so first */
 
-/* The progress of this thread's run, for the solvers' progress functions: dustgas.h's
- * dg_steady_params and dg_evolve_params take a function without a user pointer, so the run
- * sets this for the duration of the solver's call (and only then). */
-static _Thread_local const struct dg_progress *solver_progress;
-
-/* A line after each Newton iteration of a large full system, and of its Sonine system. */
-static void steady_progress(int iterations, double residual, double wall_s) {
-  dg_progress_say(solver_progress, DG_PROGRESS_LINE, "dustgas steady: Newton iteration %d, "
+static void steady_progress(void *progress, int iterations, double residual, double wall_s) {
+  dg_progress_say(progress, DG_PROGRESS_LINE, "dustgas steady: Newton iteration %d, "
                   "residual %.3g, %.1f s", iterations, residual, wall_s);
 }
-static void sonine_progress(int iterations, double residual, double wall_s) {
-  dg_progress_say(solver_progress, DG_PROGRESS_LINE, "dustgas steady: Sonine Newton iteration "
+static void sonine_progress(void *progress, int iterations, double residual, double wall_s) {
+  dg_progress_say(progress, DG_PROGRESS_LINE, "dustgas steady: Sonine Newton iteration "
                   "%d, residual %.3g, %.1f s", iterations, residual, wall_s);
 }
 
@@ -228,9 +222,8 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec, struct s
     }
     struct dg_steady_params sp = s->steady;
     if (progress && mx.K >= DG_STEADY_NOTE_K) sp.progress = steady_progress;
-    solver_progress = progress;
+    sp.progress_user = (void *)progress;
     st = dg_steady_full(&mx, &r, &sp, T, &iterations, &residual);
-    solver_progress = NULL;
     if (st) goto done;
   }
   double t2 = dg_wall_seconds();
@@ -242,9 +235,8 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec, struct s
     memcpy(y, T, mx.K * sizeof *T);
     struct dg_steady_params sp = s->steady;
     sp.progress = progress && mx.K >= DG_STEADY_NOTE_K ? sonine_progress : NULL;
-    solver_progress = progress;
+    sp.progress_user = (void *)progress;
     st = dg_sonine_steady(&mx, r.epsilon, &sp, y, &son_it, &son_res);
-    solver_progress = NULL;
     if (st) goto done;
   }
   double t3 = dg_wall_seconds();
@@ -355,8 +347,9 @@ int dg_engine_steady(const struct dg_scene *s0, struct dg_record *rec,
 }
 
 /* A status after each second of a run over 2 s (the evolve command; not a sweep's points). */
-static void evolve_progress(double t, double t_end, unsigned long steps, double wall_s) {
-  dg_progress_say(solver_progress, DG_PROGRESS_STATUS, "evolve: t = %.4g / %.4g (%4.1f%%), %lu "
+static void evolve_progress(void *progress, double t, double t_end, unsigned long steps,
+                            double wall_s) {
+  dg_progress_say(progress, DG_PROGRESS_STATUS, "evolve: t = %.4g / %.4g (%4.1f%%), %lu "
                   "steps, %.0f s", t, t_end, 100 * t / t_end, steps, wall_s);
 }
 
@@ -393,12 +386,11 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec,
     if (dg_scene_species_selected(s, k + 1)) sel[nsel++] = k;
   struct dg_evolve_params ep = s->evolve;
   ep.progress = progress ? evolve_progress : NULL;
+  ep.progress_user = (void *)progress;
   ep.sonine = sonine;
   const char *stepper = dg_stepper_choose(&mx, &r, &ep);
   double t0 = dg_wall_seconds();
-  solver_progress = progress;
   st = dg_evolve(&mx, &r, &ep, nt, t, T, &done, &steps);
-  solver_progress = NULL;
   double t1 = dg_wall_seconds();
   dg_progress_say(progress, DG_PROGRESS_END, "%s", "");
   if (st && r.varies && isfinite(r.s_valid)) { /* the likeliest cause: the series' range */

@@ -416,7 +416,7 @@ int dg_evolve(const struct dg_mixture *mx, const struct dg_restitution *r,
     *nt_done = j + 1;
     double w = dg_wall_seconds();
     if (p->progress && w - w0 > 2 && w - wlast > 1) {
-      p->progress(tt, t[nt - 1], d->e->count, w - w0);
+      p->progress(p->progress_user, tt, t[nt - 1], d->e->count, w - w0);
       wlast = w;
     }
     if (p->stop_tol > 0 && max_rate(&c, y, f) < p->stop_tol) break;

@@ -110,9 +110,11 @@ struct dg_gas_params {
 struct dg_steady_params {
   double tol;            /* relative residual to reach (default 1e-12) */
   int max_iter;          /* Newton iterations at most (default 100) */
-  /* not a scene key: called by dg_steady_full after every Newton iteration (NULL: nothing);
-     iterations done, residual reached, wall seconds so far */
-  void (*progress)(int iterations, double residual, double wall_s);
+  /* not scene keys: called by dg_steady_full and dg_sonine_steady after every Newton
+     iteration (NULL: nothing) with progress_user, the iterations done, the residual reached
+     and the wall seconds so far */
+  void (*progress)(void *progress_user, int iterations, double residual, double wall_s);
+  void *progress_user;
 };
 
 /* [theory] The closure of the kinetic theory. */
@@ -133,9 +135,11 @@ struct dg_evolve_params {
   int max_steps;         /* step budget; exceeded = too slow or unstable (default 1000000) */
   int sonine;            /* not a scene key: 1 to integrate the Sonine system (theory.closure,
                             constant eps): y = (T_k, a2_k) */
-  /* not a scene key: called by dg_evolve about once a second after the first 2 s of a run
-     (NULL: nothing); t reached, t_end, steps taken, wall seconds so far */
-  void (*progress)(double t, double t_end, unsigned long steps, double wall_s);
+  /* not scene keys: called by dg_evolve about once a second after the first 2 s of a run
+     (NULL: nothing) with progress_user, t reached, t_end, steps taken, wall seconds so far */
+  void (*progress)(void *progress_user, double t, double t_end, unsigned long steps,
+                   double wall_s);
+  void *progress_user;
 };
 
 /* [dsmc] Direct Simulation Monte Carlo (dsmc.h). A paper or gaussian thermostat whose step

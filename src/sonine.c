@@ -214,7 +214,7 @@ int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_st
       goto done;
     }
     memcpy(y, yn, n2 * sizeof *y);
-    if (p->progress) p->progress(it + 1, rn, dg_wall_seconds() - t_start);
+    if (p->progress) p->progress(p->progress_user, it + 1, rn, dg_wall_seconds() - t_start);
     if (rn > p->tol) dg_sonine_rhs(mx, eps, y, f, J);
   }
   if (rn > p->tol)

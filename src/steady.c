@@ -198,7 +198,7 @@ int dg_steady_full(const struct dg_mixture *mx, const struct dg_restitution *r,
     }
     memcpy(T, Tn, K * sizeof *T);
     rn = rnew;
-    if (p->progress) p->progress(it + 1, rn, dg_wall_seconds() - t_start);
+    if (p->progress) p->progress(p->progress_user, it + 1, rn, dg_wall_seconds() - t_start);
     if (rn > p->tol && !(rn < CHORD)) {
       dg_sys_rhs(mx, r, T, F, J);
       factored = 0;
