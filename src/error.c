@@ -1,4 +1,4 @@
-/* error.c: the one error path (see dustgas.h). */
+/* error.c: the one error path (error.h). */
 #include <gsl/gsl_errno.h>
 #include <stdarg.h>
 #include <stdio.h>

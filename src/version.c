@@ -1,4 +1,4 @@
-/* version.c: the build's version (dustgas.h), compiled in by the Makefile (DG_VERSION). */
+/* version.c: the build's version (version.h), compiled in by the Makefile (DG_VERSION). */
 #include "version.h"
 
 #ifndef DG_VERSION

@@ -1,4 +1,4 @@
-/* wall.c: the wall clock of progress reports and wall-time columns (dustgas.h). */
+/* wall.c: the wall clock of progress reports and wall-time columns (wall.h). */
 #include <time.h>
 
 #include "wall.h"
