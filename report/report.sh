@@ -112,7 +112,8 @@ Kson=5000; [ "$quick" = 1 ] && Kson=1000
 sonine_row "K = $Kson" mixture.kmax=$Kson
 say "sonine"
 # ---- stability: rates over 12 orders ------------------------------------------------------------
-stiff="mixture.kmax=50 mixture.n1=1e-6 gas.gamma01=1e6 gas.gamma01_Tg_power=0 gas.T_g=1.37 evolve.t_end=10 evolve.samples=3 evolve.max_steps=20000"
+stiff0="mixture.kmax=50 mixture.n1=1e-6 gas.gamma01=1e6 gas.gamma01_Tg_power=0 gas.T_g=1.37 evolve.t_end=10 evolve.samples=3"
+stiff="$stiff0 evolve.max_steps=20000"
 t0=$(now); "$bin" evolve $base $stiff > "$work/e.tsv" 2>/dev/null; t1=$(now)
 T1=$(awk -F'\t' '/^#/ || $1 == "t" { next } { v = $2 } END { print v }' "$work/e.tsv")
 err=$(reldev "$T1" 1.37)
@@ -120,8 +121,13 @@ p=fail; le "$err" 1e-6 && p=pass
 row "gas rate 2 gamma = 2e6 against collision rates ~1e-6" "evolve auto -> $(scal "$work/e.tsv" stepper)" "T_1(10) = $T1" "$err" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')" pass $p \
     "T_1 -> T_g: abs(T_1/T_g - 1) <= 1e-6 (collisions move it by ~1e-12)"
 t0=$(now)
-if "$bin" evolve $base $stiff evolve.stepper=rk8pd evolve.max_steps=2000 > /dev/null 2> "$work/err"; then r="finished"; p=fail
-else r="refused: $(sed 's/^dustgas evolve: //' "$work/err" | cut -c1-90)"; p=pass; fi
+# passes only when the run stops for the reason the row is about: max_steps, naming the
+# implicit steppers
+if "$bin" evolve $base $stiff0 evolve.stepper=rk8pd evolve.max_steps=2000 > /dev/null 2> "$work/err"; then r="finished"; p=fail
+else
+  r="refused: $(sed 's/^dustgas evolve: //' "$work/err" | cut -c1-90)"; p=fail
+  grep -q "exceeded evolve.max_steps.*msbdf or bsimp" "$work/err" && p=pass
+fi
 t1=$(now)
 row "gas rate 2 gamma = 2e6 against collision rates ~1e-6" "evolve rk8pd (explicit)" "$r" "-" "$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')" fail $p \
     "explicit steppers need ~gamma t_end steps: the program stops at evolve.max_steps and names msbdf/bsimp; use evolve.stepper = auto (default) or msbdf"
