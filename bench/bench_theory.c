@@ -91,7 +91,7 @@ static void sonine(FILE *f) {
   for (int rep = 0; rep < 7; rep++) {
     double t0 = dg_wall_seconds();
     dg_steady_full(&mx, &r, &s.steady, y, &it, &res);
-    dg_sonine_steady(&mx, r.epsilon, &s.steady, y, &sit, &sres);
+    dg_sonine_steady(&mx, &r, &s.steady, y, &sit, &sres);
     times[rep] = dg_wall_seconds() - t0;
   }
   qsort(times, 7, sizeof *times, cmp);

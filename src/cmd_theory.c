@@ -236,7 +236,7 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec, struct s
     struct dg_steady_params sp = s->steady;
     sp.progress = progress && mx.K >= DG_STEADY_NOTE_K ? sonine_progress : NULL;
     sp.progress_user = (void *)progress;
-    st = dg_sonine_steady(&mx, r.epsilon, &sp, y, &son_it, &son_res);
+    st = dg_sonine_steady(&mx, &r, &sp, y, &son_it, &son_res);
     if (st) goto done;
   }
   double t3 = dg_wall_seconds();

@@ -293,7 +293,7 @@ static int rhs(double t, const double y[], double f[], void *p) {
   const struct ctx *c = p;
   for (int k = 0; k < c->mx->K; k++)
     if (!(y[k] > 0) || !isfinite(y[k])) return GSL_EBADFUNC; /* unstable: T went <= 0 */
-  if (c->sonine) dg_sonine_rhs(c->mx, c->r->epsilon, y, f, NULL);
+  if (c->sonine) dg_sonine_rhs(c->mx, c->r, y, f, NULL);
   else fast_rhs(c, y, f, NULL);
   return GSL_SUCCESS;
 }
@@ -302,7 +302,7 @@ static int jac(double t, const double y[], double *dfdy, double dfdt[], void *p)
   (void)t;
   const struct ctx *c = p;
   int n = c->mx->K * (c->sonine ? 2 : 1);
-  if (c->sonine) dg_sonine_rhs(c->mx, c->r->epsilon, y, c->fj, dfdy);
+  if (c->sonine) dg_sonine_rhs(c->mx, c->r, y, c->fj, dfdy);
   else fast_rhs(c, y, c->fj, dfdy);
   memset(dfdt, 0, n * sizeof *dfdt);
   return GSL_SUCCESS;
@@ -312,7 +312,7 @@ static int jac(double t, const double y[], double *dfdy, double dfdt[], void *p)
 static double max_rate(const struct ctx *c, const double *T, double *f) {
   double m = 0;
   int K = c->mx->K;
-  if (c->sonine) dg_sonine_rhs(c->mx, c->r->epsilon, T, f, NULL);
+  if (c->sonine) dg_sonine_rhs(c->mx, c->r, T, f, NULL);
   else fast_rhs(c, T, f, NULL);
   for (int k = 0; k < K; k++) m = fmax(m, fabs(f[k]) / T[k]);
   for (int k = 0; c->sonine && k < K; k++) m = fmax(m, fabs(f[K + k]));

@@ -92,13 +92,13 @@ DG_INLINE void half_sums(double b, double r, double Ak, double Ai, double *P, do
 
 /* Row k of the pairs (k, i > k) without the Jacobian: both halves of each pair; the sums over
  * i into out[0..1], the halves i <- k into f[i], f[K + i]. */
-DG_INLINE void row_body(const struct dg_mixture *mx, double eps, const double *y, double *f,
+DG_INLINE void row_body(const struct dg_mixture *mx, double e1, const double *y, double *f,
                         int k, double *out) {
   const int K = mx->K;
   const double *restrict T = y, *restrict A = y + K, *restrict m = mx->m, *restrict n = mx->n,
                *restrict sg = mx->sigma;
   double *restrict fT = f, *restrict fA = f + K, accT = 0, accA = 0;
-  const double ak = T[k] / m[k], mk = m[k], Ak = A[k], nk = n[k], sk = sg[k], e1 = 1 + eps;
+  const double ak = T[k] / m[k], mk = m[k], Ak = A[k], nk = n[k], sk = sg[k];
 #pragma omp simd reduction(+ : accT, accA)
   for (int i = k + 1; i < K; i++) {
     double ai = T[i] / m[i], s2 = ak + ai, s = sqrt(s2), is2 = 1 / s2, sig = 0.5 * (sk + sg[i]);
@@ -111,12 +111,15 @@ DG_INLINE void row_body(const struct dg_mixture *mx, double eps, const double *y
   }
   out[0] = accT, out[1] = accA;
 }
-DG_SIMD_FORMS(row, (const struct dg_mixture *mx, double eps, const double *y, double *f, int k,
-                    double *out), (mx, eps, y, f, k, out))
+DG_SIMD_FORMS(row, (const struct dg_mixture *mx, double e1, const double *y, double *f, int k,
+                    double *out), (mx, e1, y, f, k, out))
 
-void dg_sonine_rhs(const struct dg_mixture *mx, double eps, const double *y, double *f,
-                   double *J) {
+void dg_sonine_rhs(const struct dg_mixture *mx, const struct dg_restitution *r,
+                   const double *y, double *f, double *J) {
   int K = mx->K;
+  double F[2];
+  dg_restitution_constant_F(r, F);
+  const double e1 = F[0]; /* 1 + eps */
   const double *T = y, *A = y + K, *m = mx->m, *n = mx->n, *sg = mx->sigma;
   if (J) memset(J, 0, 4 * (size_t)K * K * sizeof *J);
   for (int k = 0; k < K; k++) f[k] = f[K + k] = 0;
@@ -124,18 +127,18 @@ void dg_sonine_rhs(const struct dg_mixture *mx, double eps, const double *y, dou
     double ak = T[k] / m[k];
     if (!J) { /* the pair with itself, then the vectorised row */
       double w = SQRT_2PI * sg[k] * sg[k] * n[k], out[2];
-      half(NULL, K, k, k, m[k], m[k], ak, ak, w, (1 + eps) / 2, A[k], A[k], &f[k], &f[K + k]);
-      DG_SIMD_CALL(row, (mx, eps, y, f, k, out));
+      half(NULL, K, k, k, m[k], m[k], ak, ak, w, e1 / 2, A[k], A[k], &f[k], &f[K + k]);
+      DG_SIMD_CALL(row, (mx, e1, y, f, k, out));
       f[k] += out[0], f[K + k] += out[1];
       continue;
     }
     for (int i = k; i < K; i++) {
       double ai = T[i] / m[i], sig = 0.5 * (sg[k] + sg[i]), w = SQRT_2PI * sig * sig;
       double mu = m[i] / (m[k] + m[i]);
-      half(J, K, k, i, m[k], m[i], ak, ai, w * n[i], (1 + eps) * mu, A[k], A[i], &f[k],
+      half(J, K, k, i, m[k], m[i], ak, ai, w * n[i], e1 * mu, A[k], A[i], &f[k],
            &f[K + k]);
       if (i > k)
-        half(J, K, i, k, m[i], m[k], ai, ak, w * n[k], (1 + eps) * (1 - mu), A[i], A[k],
+        half(J, K, i, k, m[i], m[k], ai, ak, w * n[k], e1 * (1 - mu), A[i], A[k],
              &f[i], &f[K + i]);
     }
   }
@@ -166,8 +169,9 @@ static double resid(const struct dg_mixture *mx, const double *y, const double *
 /* Newton's method on (ln T_k, A_k) with residuals dT_k/dt / (2 gamma_k T_g) and
  * (dA_k/dt) T_k / (4 gamma_k T_g), from the Maxwellian T_k in T[] and A_k = 0, a halving
  * line search, the dense 2K x 2K LU of GSL. */
-int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_steady_params *p,
-                     double *y, int *iterations, double *residual) {
+int dg_sonine_steady(const struct dg_mixture *mx, const struct dg_restitution *r,
+                     const struct dg_steady_params *p, double *y, int *iterations,
+                     double *residual) {
   int K = mx->K, n2 = 2 * K, st = DG_OK, it = 0;
   if (4.0 * 8 * K * K > DG_MAX_JACOBIAN_BYTES)
     return dg_error_set(DG_EINPUT, "the Sonine steady state of K = %d species needs a %.3g GB "
@@ -183,7 +187,7 @@ int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_st
   }
   double t_start = dg_wall_seconds();
   for (int k = 0; k < K; k++) y[K + k] = 0;
-  dg_sonine_rhs(mx, eps, y, f, J);
+  dg_sonine_rhs(mx, r, y, f, J);
   rn = resid(mx, y, f, sc);
   for (it = 0; it < p->max_iter && rn > p->tol; it++) {
     /* rows scaled by sc, the T columns by T (d/d ln T) */
@@ -204,7 +208,7 @@ int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_st
         yn[k] = y[k] * exp(lambda * gsl_vector_get(dx, k));
         yn[K + k] = y[K + k] + lambda * gsl_vector_get(dx, K + k);
       }
-      dg_sonine_rhs(mx, eps, yn, f, NULL);
+      dg_sonine_rhs(mx, r, yn, f, NULL);
       rn = resid(mx, yn, f, sc);
       if (rn < r0 || rn <= p->tol) break;
     }
@@ -215,7 +219,7 @@ int dg_sonine_steady(const struct dg_mixture *mx, double eps, const struct dg_st
     }
     memcpy(y, yn, n2 * sizeof *y);
     if (p->progress) p->progress(p->progress_user, it + 1, rn, dg_wall_seconds() - t_start);
-    if (rn > p->tol) dg_sonine_rhs(mx, eps, y, f, J);
+    if (rn > p->tol) dg_sonine_rhs(mx, r, y, f, J);
   }
   if (rn > p->tol)
     st = dg_error_set(DG_EFAIL, "Sonine Newton: residual %g above steady.tol %g after %d "

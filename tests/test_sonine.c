@@ -28,6 +28,14 @@
 
 static double S2(double x) { return x * x / 2 - 2.5 * x + 1.875; }
 
+/* The constant-eps restitution model (it holds no allocation: nothing to free). */
+static struct dg_restitution constant(double eps) {
+  struct dg_collision_params cp = {.model = DG_EPS_CONSTANT, .epsilon = eps};
+  struct dg_restitution r;
+  dg_restitution_create(&r, &cp);
+  return r;
+}
+
 /* One pair: species k (mass mk, T_k = 1) and i (mass mi, T_i = Ti). */
 static void mc_pair(double mk, double mi, double Ti, double eps, uint64_t seed) {
   struct dg_rng rng;
@@ -114,7 +122,8 @@ static int uniform_steady(int K, const double *n, double T_g, double gamma, doub
   struct dg_steady_params p = {.tol = 1e-14, .max_iter = 60};
   int it, st;
   double res;
-  st = dg_sonine_steady(&mx, eps, &p, y, &it, &res);
+  struct dg_restitution r = constant(eps);
+  st = dg_sonine_steady(&mx, &r, &p, y, &it, &res);
   dg_mixture_free(&mx);
   return st;
 }
@@ -165,7 +174,7 @@ static void maxwell_part(void) {
   dg_restitution_create(&r, &cp);
   double y[10], f[10], fm[5], worst = 0;
   for (int k = 0; k < 5; k++) y[k] = 0.3 + 0.17 * k, y[5 + k] = 0;
-  dg_sonine_rhs(&mx, 0.63, y, f, NULL);
+  dg_sonine_rhs(&mx, &r, y, f, NULL);
   dg_sys_rhs(&mx, &r, y, fm, NULL);
   for (int k = 0; k < 5; k++) worst = fmax(worst, fabs(f[k] - fm[k]) / fabs(fm[k]));
   CHECK(worst < 1e-13, "Maxwellian part of dT_k/dt is -sum_i Q_ki (cooling.c)", "max rel %.3g", worst);
@@ -176,13 +185,14 @@ static void maxwell_part(void) {
 static void jacobian(void) {
   enum { K = 4, N = 2 * K };
   struct dg_mixture mx = mixture(K, 0.4);
+  struct dg_restitution e0_55 = constant(0.55);
   double y[N], f[N], fp[N], fm[N], J[N * N], worst = 0;
   for (int k = 0; k < K; k++) y[k] = 0.4 + 0.21 * k, y[K + k] = 0.03 * (k - 1.5);
-  dg_sonine_rhs(&mx, 0.55, y, f, J);
+  dg_sonine_rhs(&mx, &e0_55, y, f, J);
   for (int b = 0; b < N; b++) {
     double h = 1e-5 * (b < K ? y[b] : 1), y0 = y[b];
-    y[b] = y0 + h, dg_sonine_rhs(&mx, 0.55, y, fp, NULL);
-    y[b] = y0 - h, dg_sonine_rhs(&mx, 0.55, y, fm, NULL);
+    y[b] = y0 + h, dg_sonine_rhs(&mx, &e0_55, y, fp, NULL);
+    y[b] = y0 - h, dg_sonine_rhs(&mx, &e0_55, y, fm, NULL);
     y[b] = y0;
     for (int a = 0; a < N; a++) {
       double fd = (fp[a] - fm[a]) / (2 * h), scale = fabs(f[a]) + fabs(J[a * N + b]) * (b < K ? y[b] : 1);
@@ -190,7 +200,7 @@ static void jacobian(void) {
     }
   }
   CHECK(worst < 1e-8, "Jacobian of the Sonine system against central differences", "max rel %.3g", worst);
-  dg_sonine_rhs(&mx, 0.55, y, fp, NULL); /* the vectorised rows against the Jacobian's loop */
+  dg_sonine_rhs(&mx, &e0_55, y, fp, NULL); /* the vectorised rows against the Jacobian's loop */
   worst = 0;
   for (int a = 0; a < N; a++) worst = fmax(worst, fabs(fp[a] - f[a]) / fabs(f[a]));
   CHECK(worst < 1e-13, "Sonine right-hand side: vectorised rows = the Jacobian's pair loop", "max rel %.3g", worst);
@@ -201,24 +211,25 @@ static void steady(void) {
   enum { K = 6, N = 2 * K };
   struct dg_mixture mx = mixture(K, 0.4);
   struct dg_steady_params p = {.tol = 1e-12, .max_iter = 50};
+  struct dg_restitution e0_6 = constant(0.6), e1_0 = constant(1.0);
   double y[N], f[N], worst = 0;
   int it;
   double res;
   for (int k = 0; k < K; k++) y[k] = 0.5;
-  int st = dg_sonine_steady(&mx, 0.6, &p, y, &it, &res);
-  dg_sonine_rhs(&mx, 0.6, y, f, NULL);
+  int st = dg_sonine_steady(&mx, &e0_6, &p, y, &it, &res);
+  dg_sonine_rhs(&mx, &e0_6, y, f, NULL);
   for (int a = 0; a < N; a++) worst = fmax(worst, fabs(f[a]) / (2 * mx.gamma[a % K] * mx.T_g));
   CHECK(!st && worst < 1e-11, "Sonine steady state solves the 2K equations",
         "status %d, %d iterations, residual %.3g, max |f|/(2 gamma T_g) %.3g, a2_1 %.6g", st, it, res, worst, y[K]);
   for (int k = 0; k < K; k++) y[k] = 0.5;
-  st = dg_sonine_steady(&mx, 1.0, &p, y, &it, &res);
+  st = dg_sonine_steady(&mx, &e1_0, &p, y, &it, &res);
   worst = 0;
   for (int k = 0; k < K; k++) worst = fmax(worst, fmax(fabs(y[k] / mx.T_g - 1), fabs(y[K + k])));
   CHECK(!st && worst < 1e-12, "Sonine steady state at eps = 1: T_k = T_g, a2_k = 0", "max dev %.3g", worst);
   /* evolve's Sonine system relaxes to the same steady state (rtol 1e-12; the slowest rate
    * 2 gamma_K ~ 0.1 decays e^-60 by t = 600) */
   for (int k = 0; k < K; k++) y[k] = 0.5;
-  dg_sonine_steady(&mx, 0.6, &p, y, &it, &res);
+  dg_sonine_steady(&mx, &e0_6, &p, y, &it, &res);
   struct dg_evolve_params ep = {.stepper = "rk8pd", .T0 = 1, .t_end = 600, .samples = 2,
                                 .rtol = 1e-12, .max_steps = 1000000, .sonine = 1};
   double t[2] = {0, 600}, Y[2 * N];
