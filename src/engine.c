@@ -25,9 +25,9 @@ static int require_theory(const struct dg_scene *s) {
 }
 
 /* A dense K x K Jacobian (steady's full system, evolve's implicit steppers; 2K x 2K with
- * theory.closure = sonine) above
- * DG_MAX_JACOBIAN_BYTES, refused naming the key that sets K (kmax or bins; with a list file
- * the solver refuses it once K is read). */
+ * theory.closure = sonine) above DG_MAX_JACOBIAN_BYTES, refused naming the key that sets K
+ * (kmax or bins; with a list file the solver refuses it once K is read) and the way out:
+ * `instead`, or the Maxwellian closure when its K x K Jacobian would fit. */
 static int jacobian_fits(const struct dg_scene *s, const char *what, const char *instead) {
   int d = s->mixture.distribution;
   const char *key = d == DG_DIST_SIZE_POWER ? "mixture.bins" : "mixture.kmax";
@@ -35,13 +35,13 @@ static int jacobian_fits(const struct dg_scene *s, const char *what, const char 
              : d == DG_DIST_POWER || d == DG_DIST_FLAT ? s->mixture.kmax : 0;
   double n = s->theory.closure == DG_CLOSURE_SONINE ? 2 * K : K; /* T_k, and a2_k (sonine) */
   if (8 * n * n <= DG_MAX_JACOBIAN_BYTES) return DG_OK;
-  const char *maxwell = n == K ? "" : 8 * K * K <= DG_MAX_JACOBIAN_BYTES
-                                         ? "use theory.closure = maxwell" : "use theory.closure = maxwell and ";
-  if (8 * K * K <= DG_MAX_JACOBIAN_BYTES) instead = "";
-  else if (n > K) instead += strlen("use "); /* "use an explicit stepper" -> "an explicit ..." */
+  char hint[128];
+  if (n == K) snprintf(hint, sizeof hint, "%s", instead);
+  else if (8 * K * K <= DG_MAX_JACOBIAN_BYTES) snprintf(hint, sizeof hint, "theory.closure = maxwell");
+  else snprintf(hint, sizeof hint, "theory.closure = maxwell and %s", instead);
   return dg_scene_fail(s, key, "K = %.0f species: %s needs a %.0f x %.0f Jacobian, %.3g GB "
-                       "(limit %.3g GB); %s%s or fewer species", K, what, n, n, 8e-9 * n * n,
-                       1e-9 * DG_MAX_JACOBIAN_BYTES, maxwell, instead);
+                       "(limit %.3g GB); use %s or fewer species", K, what, n, n, 8e-9 * n * n,
+                       1e-9 * DG_MAX_JACOBIAN_BYTES, hint);
 }
 
 /* theory.closure = sonine: the pair moments are derived for constant eps in reduced units
@@ -67,7 +67,7 @@ static int require_steady(const struct dg_scene *s) {
     st = dg_scene_fail(s, "theory.closure", "sonine solves the full system: needs "
                        "output.full = 1");
   if (!st && s->output.full)
-    st = jacobian_fits(s, "the full system", "use output.full = 0");
+    st = jacobian_fits(s, "the full system", "output.full = 0");
   /* the full system has no steady state without drag: gamma_1 = gamma01 T_g^p sqrt(T_g)
    * (mixture.c) must be a positive finite number; blamed on the key that makes it 0 or
    * overflow */
@@ -113,7 +113,7 @@ static int require_evolve(const struct dg_scene *s) {
     st = dg_scene_fail(s, "output.pairs", "evolve writes a time series; the sticking matrix is "
                        "steady's (docs/sticking.md)");
   if (!st && dg_stepper_implicit(s->evolve.stepper) == 1)
-    st = jacobian_fits(s, s->evolve.stepper, "use an explicit stepper");
+    st = jacobian_fits(s, s->evolve.stepper, "an explicit stepper");
   /* each of the samples - 1 intervals between sample times takes a step at least */
   if (!st && s->evolve.samples - 1 > s->evolve.max_steps)
     st = dg_scene_fail(s, "evolve.samples", "%d sample times need %d steps at least (one an "
