@@ -3,7 +3,8 @@
  * record is the summary: steady means of T_k and a2_k over the samples after dsmc.transient
  * with error bars from the correlated series, the effective number of independent samples
  * and a flag per species, beside the full K-species steady state of the theory (Eq.
- * Tsteady). -o FILE.h5 writes the sampled time series; --checkpoint FILE resumes from FILE
+ * Tsteady), the table "steady"; the whole record (-o FILE.h5) adds the sampled time series
+ * (whole_tables). --checkpoint FILE resumes from FILE
  * when it exists and writes it every --checkpoint-every seconds (default 600) and on SIGINT. */
 #include <errno.h>
 #include <math.h>
@@ -46,99 +47,80 @@ static void progress(void *user, const struct dg_dsmc *d, double t_end, double e
 }
 
 /* Disk scenes: the measured sticking matrix of the kept bins over the averaging window,
- * sticking/{f_stick_dsmc, collisions, f_stick_theory}[k][i], with the bins' numbers,
- * diameters and masses (docs/dsmc.md, Disk scenes). */
-static int write_sticking(struct dg_h5 *h, const struct dg_dsmc_result *res) {
+ * sticking/{f_stick_dsmc, collisions, f_stick_theory}[k][i], on the axis table "sticking" of
+ * the bins' numbers, diameters and masses (docs/dsmc.md, Disk scenes). */
+static void sticking_tables(struct dg_record *f, const struct dg_dsmc_result *res) {
   const struct dg_dsmc_disk *dd = res->disk;
   int K = res->K;
-  double *b = malloc(3 * K * sizeof *b);
-  if (!b) return dg_error_set(DG_EFAIL, "out of memory");
+  dg_record_table(f, "sticking");
+  dg_record_column(f, "bin", "%.17g", 0);
+  dg_record_column_is(f, "1 (bin number)", DG_COLUMN_INT | DG_COLUMN_AXIS);
+  dg_record_column(f, "sigma_m", "%.17g", 0);
+  dg_record_column_is(f, "m (a grain's diameter; radius = sigma/2)", DG_COLUMN_AXIS);
+  dg_record_column(f, "m_kg", "%.17g", 0);
+  dg_record_column_is(f, NULL, DG_COLUMN_AXIS);
   for (int j = 0; j < K; j++)
-    b[j] = res->bin[j], b[K + j] = dd->bins.sigma_m[res->bin[j] - 1],
-    b[2 * K + j] = dd->bins.m_kg[res->bin[j] - 1];
-  int st = dg_h5_matrix_double(h, "sticking/f_stick_dsmc", K, K, dd->f_dsmc,
-                               "1 (fraction of the pair's collisions below W_ad)");
-  if (!st) st = dg_h5_matrix_double(h, "sticking/collisions", K, K, dd->coll, "1 (collisions)");
-  if (!st)
-    st = dg_h5_matrix_double(h, "sticking/f_stick_theory", K, K, dd->f_theory,
-                             "1 (1 - exp(-W_ad/T_eff) at the measured T_k)");
-  if (!st) st = dg_h5_column_double(h, "sticking/bin", K, b);
-  if (!st) st = dg_h5_column_double(h, "sticking/sigma_m", K, b + K);
-  if (!st) st = dg_h5_column_double(h, "sticking/m_kg", K, b + 2 * K);
-  free(b);
-  return st;
+    dg_record_row(f, (double[]){res->bin[j], dd->bins.sigma_m[res->bin[j] - 1],
+                                dd->bins.m_kg[res->bin[j] - 1]});
+  static const char *const paths[] = {"sticking/f_stick_dsmc", "sticking/collisions",
+                                      "sticking/f_stick_theory"};
+  static const char *const units[] = {"1 (fraction of the pair's collisions below W_ad)",
+                                      "1 (collisions)",
+                                      "1 (1 - exp(-W_ad/T_eff) at the measured T_k)"};
+  static const char *const kk[] = {"sticking", "sticking"};
+  const double *src[] = {dd->f_dsmc, dd->coll, dd->f_theory};
+  for (int m = 0; m < 3; m++) {
+    double *v = dg_record_matrix(f, paths[m], units[m], 2, (long[]){K, K}, kk);
+    if (v) memcpy(v, src[m], (size_t)K * K * sizeof *v);
+  }
 }
 
-/* The time series (observables/), the steady-state table of the record (steady/<column>:
- * means, errors, n_eff, flags, theory) and the run's counts. */
-static int write_h5(const char *path, const struct dg_scene *s, const struct dg_dsmc_result *res,
-                    const struct dg_record *rec) {
+/* The whole record beyond the summary (-o): the sampled time series as the tables
+ * "temperature" (t_sample, then T_k of the selected species) and, with output.a2, "a2"; the
+ * collisions by species pair at the end (table "collisions": i <= k, collisions); and disk
+ * scenes' sticking matrices. Disk scenes: times in s, temperatures in K (names _s, _K). */
+static void whole_tables(struct dg_record *f, const struct dg_scene *s,
+                         const struct dg_dsmc_result *res) {
   const struct dg_dsmc *d = res->d;
   const struct dg_dsmc_disk *dd = res->disk;
-  int ncol = 0, ns = res->ns;
-  for (int j = 0; j < d->K; j++) ncol += dg_scene_species_selected(s, res->bin[j]);
-  int *sp = malloc((ncol ? ncol : 1) * sizeof *sp);
-  double *time = malloc(ns * sizeof *time);
-  double *v = malloc((size_t)ns * (ncol ? ncol : 1) * sizeof *v);
-  if (!sp || !time || !v) {
-    free(sp), free(time), free(v);
-    return dg_error_set(DG_EFAIL, "out of memory");
-  }
-  int *col = malloc((ncol ? ncol : 1) * sizeof *col); /* species index of each column */
-  if (!col) {
-    free(sp), free(time), free(v);
-    return dg_error_set(DG_EFAIL, "out of memory");
-  }
-  for (int j = 0, c = 0; j < d->K; j++)
-    if (dg_scene_species_selected(s, res->bin[j])) col[c] = j, sp[c++] = res->bin[j];
-  /* disk scenes: times in s, temperatures in K */
   double tu = dd ? dd->bins.time_s : 1, Tu = dd ? dd->bins.T_g_K : 1;
-  for (int i = 0; i < ns; i++) time[i] = s->dsmc.t_end * i / (ns - 1) * tu;
-  struct dg_h5 *h;
-  int st = dg_h5_open(&h, path, "dsmc", s);
-  for (int which = 0; !st && which < 2; which++) {
+  int ncol = 0, *col = malloc((d->K ? d->K : 1) * sizeof *col); /* species of each column */
+  double *row = malloc((d->K + 1) * sizeof *row);
+  if (!col || !row) f->failed = 1;
+  for (int j = 0; col && j < d->K; j++)
+    if (dg_scene_species_selected(s, res->bin[j])) col[ncol++] = j;
+  for (int which = 0; col && row && which < 1 + !!s->output.a2; which++) {
     const double *src = which ? res->a2 : res->T;
-    if (which && !s->output.a2) break;
     double u = which ? 1 : Tu;
-    for (int i = 0; i < ns; i++)
-      for (int c = 0; c < ncol; c++) v[(size_t)i * ncol + c] = src[(size_t)i * res->K + col[c]] * u;
-    static const char *const si_T[] = {"s", "K"}, *const si_a2[] = {"s", "1 (Sonine coefficient)"};
-    st = dg_h5_observable(h, which ? "a2" : "temperature", ns, time, ncol, sp, v,
-                          !dd ? NULL : which ? si_a2 : si_T);
-  }
-  free(col);
-  if (!st && d->coll_pairs) {
-    /* collisions by species pair i <= k: one row at t_end, columns coded i * 65536 + k */
-    int np = d->K * (d->K + 1) / 2, c = 0;
-    int *code = malloc(np * sizeof *code);
-    double *cnt = malloc(np * sizeof *cnt), te = d->t;
-    if (code && cnt) {
-      for (int i = 0; i < d->K; i++)
-        for (int k = i; k < d->K; k++, c++)
-          code[c] = res->bin[i] * 65536 + res->bin[k],
-          cnt[c] = (double)d->coll_pairs[(size_t)i * d->K + k];
-      te *= tu;
-      static const char *const si_n[] = {"s", "1 (collisions)"};
-      st = dg_h5_observable(h, "collisions_by_pair", 1, &te, np, code, cnt, dd ? si_n : NULL);
-    } else {
-      st = dg_error_set(DG_EFAIL, "out of memory");
+    dg_record_table(f, which ? "a2" : "temperature");
+    dg_record_column(f, dd ? "t_sample_s" : "t_sample", "%.17g", 0);
+    dg_record_column_is(f, dd ? NULL : DG_UNITS_TIME, DG_COLUMN_AXIS);
+    for (int c = 0; c < ncol; c++) {
+      char name[40];
+      snprintf(name, sizeof name, which ? "a2_%d" : dd ? "T_%d_K" : "T_%d", res->bin[col[c]]);
+      dg_record_column(f, name, "%.17g", res->bin[col[c]]);
+      dg_record_column_is(f, which ? DG_UNITS_A2 : dd ? NULL : DG_UNITS_ENERGY, 0);
     }
-    free(code), free(cnt);
+    for (int i = 0; i < res->sampled; i++) {
+      row[0] = s->dsmc.t_end * i / (res->ns - 1) * tu;
+      for (int c = 0; c < ncol; c++) row[1 + c] = src[(size_t)i * res->K + col[c]] * u;
+      dg_record_row(f, row);
+    }
   }
-  if (!st) st = dg_record_h5_table(h, rec, "steady");
-  if (!st && dd) st = write_sticking(h, res);
-  if (!st) st = dg_h5_attr_double(h, "seed", (double)s->dsmc.seed);
-  if (!st) st = dg_h5_attr_double(h, "collisions", (double)d->st.collisions);
-  if (!st) st = dg_h5_attr_double(h, "candidates", (double)d->st.candidates);
-  if (!st) st = dg_h5_attr_double(h, "wall_s", res->wall_s);
-  if (!st) st = dg_h5_attr_string(h, "units", dd ? "SI (disk units: names carry them)"
-                                                   : "reduced: k_B = 1, m1, sigma1, T_g as given");
-  if (h) {
-    int cs = dg_h5_close(h, !st);
-    if (!st) st = cs;
+  free(col), free(row);
+  if (d->coll_pairs) {
+    dg_record_table(f, "collisions");
+    static const char *const cn[] = {"i", "k", "collisions"};
+    for (int c = 0; c < 3; c++) {
+      dg_record_column(f, cn[c], "%.17g", 0);
+      dg_record_column_is(f, c < 2 ? "1 (species or bin)" : "1 (collisions up to t)", DG_COLUMN_INT);
+    }
+    for (int i = 0; i < d->K; i++)
+      for (int k = i; k < d->K; k++)
+        dg_record_row(f, (double[]){res->bin[i], res->bin[k],
+                                    (double)d->coll_pairs[(size_t)i * d->K + k]});
   }
-  free(sp), free(time), free(v);
-  return st;
+  if (dd) sticking_tables(f, res);
 }
 
 /* The summary into the record: scalars, then one row per selected species. Disk scenes:
@@ -242,7 +224,9 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
     static const char *const fmt[] = {"%.17g", "%.9g", "%.9g", "%.9g", "%.17g",
                                        "%.9g",  "%.3g", "%.3g", "%.9g", "%.6g",
                                        "%.3g",  "%.9g", "%.4g", "%.17g", "%.6g"};
+    dg_record_table(f, "steady");
     for (int c = 0; c < 15; c++) dg_record_column(f, col[c], fmt[c], 0);
+    if (!f->failed) f->table[0].col[0].flags = DG_COLUMN_INT | DG_COLUMN_AXIS; /* k */
     double Tu = dd->bins.T_g_K;
     for (int j = 0; j < d->K; j++) {
       int k = res->bin[j];
@@ -262,7 +246,9 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
                                      "T_k_theory", "T_k_rel_dev", "err_flag"};
   static const char *const fmt[] = {"%.17g", "%.17g", "%.9g", "%.3g", "%.3g", "%.9g",
                                      "%.6g",  "%.3g",  "%.9g", "%.4g", "%.17g"};
+  dg_record_table(f, "steady");
   for (int c = 0; c < 11; c++) dg_record_column(f, col[c], fmt[c], 0);
+  if (!f->failed) f->table[0].col[0].flags = DG_COLUMN_INT | DG_COLUMN_AXIS; /* k */
   for (int j = 0; j < d->K; j++) {
     if (!dg_scene_species_selected(s, j + 1)) continue;
     const struct dg_dsmc_row *w = &res->row[j];
@@ -298,20 +284,15 @@ static void fill_note(struct dg_record *f, const struct dg_scene *s,
                  DG_DSMC_RELAX_WINDOWS, nmin);
 }
 
-/* The command's output state (io->out): its options, the SIGINT handler it replaced, and the
- * result of the run kept for -o. */
+/* The command's option state (io->out): its options and the SIGINT handler it replaced. */
 struct dsmc_out {
   struct dg_dsmc_run_opts o;
-  const char *h5;
   struct sigaction old;
-  struct dg_dsmc_result res;
-  int kept;
 };
 
 /* --checkpoint FILE, --checkpoint-every SEC (default 600), -o OUT.h5. */
 static int dsmc_setup(void *out, const struct dg_args *a) {
   struct dsmc_out *x = out;
-  x->h5 = a->out;
   x->o = (struct dg_dsmc_run_opts){.checkpoint = a->extra_value[1], .checkpoint_every = 600};
   if (a->extra_value[2]) {
     char *end;
@@ -337,16 +318,6 @@ static void dsmc_interrupt(void *out, int on) {
   x->o.stop = &stop_flag;
 }
 
-static int dsmc_write(void *out, const struct dg_args *a, const struct dg_record *rec) {
-  struct dsmc_out *x = out;
-  return a->out && x->kept ? write_h5(a->out, x->res.s, &x->res, rec) : DG_OK;
-}
-
-static void dsmc_release(void *out) {
-  struct dsmc_out *x = out;
-  if (x->kept) dg_dsmc_result_free(&x->res);
-}
-
 const struct dg_command dg_command_dsmc = {
     .help = "Direct Simulation Monte Carlo of the mixture in the gas (Sec. III). Prints\n"
             "steady means of T_k over the samples after dsmc.transient with error bars\n"
@@ -354,7 +325,7 @@ const struct dg_command dg_command_dsmc = {
             "Sonine a2, and the theory's full steady state (Eq. Tsteady). Disk scenes\n"
             "(sizes in m): SI columns, the bins with >= dsmc.min_grains grains, and the\n"
             "measured sticking fraction per pair of bins (docs/dsmc.md, Disk scenes).\n"
-            "  -o FILE.h5               time series T_k(t), a2_k(t) (H5MD-style)\n"
+            "  -o FILE.h5               the record with the time series T_k(t), a2_k(t)\n"
             "  --checkpoint FILE        resume from FILE if it exists; write it\n"
             "                           periodically and on SIGINT\n"
             "  --checkpoint-every SEC   checkpoint interval, wall seconds (default 600)",
@@ -367,12 +338,10 @@ const struct dg_command dg_command_dsmc = {
     .out_size = sizeof(struct dsmc_out),
     .setup = dsmc_setup,
     .interrupt = dsmc_interrupt,
-    .write = dsmc_write,
-    .release = dsmc_release,
 };
 
-/* The run: with the command's state (io->out) its checkpoint, SIGINT's stop and the result
- * kept for -o; a sweep's point runs without. */
+/* The run: with the command's state (io->out) its checkpoint and SIGINT's stop (a sweep's
+ * point runs without); io->whole: the time series and matrices too (whole_tables). */
 int dg_engine_dsmc(const struct dg_scene *s, struct dg_record *rec,
                    const struct dg_engine_io *io) {
   struct dsmc_out *x = io ? io->out : NULL;
@@ -390,6 +359,7 @@ int dg_engine_dsmc(const struct dg_scene *s, struct dg_record *rec,
     char msg[256];
     snprintf(msg, sizeof msg, "%s", dg_error_message());
     fill_record(rec, res.s, &res);
+    if (io && io->whole) whole_tables(rec, res.s, &res);
     fill_note(rec, res.s, &res, msg);
     if (res.interrupted)
       st = dg_error_set(DG_EFAIL, "dsmc: interrupted at t = %g%s%s", res.d->t,
@@ -397,10 +367,6 @@ int dg_engine_dsmc(const struct dg_scene *s, struct dg_record *rec,
                         o->checkpoint ? o->checkpoint : "");
   }
   o->progress = NULL, o->progress_user = NULL; /* `to` ends here */
-  if (!st && x && x->h5) {
-    x->res = res, x->kept = 1;
-    return st;
-  }
   dg_dsmc_result_free(&res);
   return st;
 }

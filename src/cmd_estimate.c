@@ -4,9 +4,7 @@
  * The engine (dg_engine_estimate) fills a record: "# name = value" scalars (every input
  * parameter and every result, units in the names), then a table of W_ad and f_stick per
  * grain pair: the monomer with each species selected by output.species, and (sigma_1,
- * disk.pair_sigma2_m) when set. -o OUT.h5 writes the same scalars as attributes of the HDF5
- * root, with the resolved scene and the version, and the pair table as datasets
- * pairs/<column>, each with its units. */
+ * disk.pair_sigma2_m) when set: the table "pairs" (in HDF5, -o: pairs/<column>). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -126,6 +124,7 @@ int dg_engine_estimate(const struct dg_scene *s, struct dg_record *rec,
    * disk.pair_sigma2_m) with k_b = nan. */
   static const char *const cols[] = {"k_a",     "k_b",    "sigma_a_m", "sigma_b_m", "R_eff_m",
                                      "W_ad_J", "W_ad_over_T1", "bounce", "f_stick"};
+  dg_record_table(rec, "pairs");
   for (int c = 0; c < 9; c++)
     dg_record_column(rec, cols[c], c < 2 || c == 7 ? "%.17g" : "%.10g", 0);
   int K = s->mixture.distribution == DG_DIST_LIST ? 0 : r.K;
@@ -139,20 +138,6 @@ int dg_engine_estimate(const struct dg_scene *s, struct dg_record *rec,
                                   dg_stick_fraction(W, r.T1_J)});
   }
   return DG_OK;
-}
-
-/* -o: the scalars as attributes of the root, the pair table as pairs/<column>. */
-static int write_h5(void *out, const struct dg_args *a, const struct dg_record *rec) {
-  (void)out;
-  struct dg_h5 *h;
-  int st = a->out ? dg_h5_open(&h, a->out, "estimate", rec->scene) : DG_OK;
-  if (!st && a->out) {
-    st = dg_record_h5_attrs(h, rec);
-    if (!st) st = dg_record_h5_table(h, rec, "pairs");
-    int st2 = dg_h5_close(h, st == DG_OK);
-    if (!st) st = st2;
-  }
-  return st;
 }
 
 const struct dg_command dg_command_estimate = {
@@ -172,5 +157,4 @@ const struct dg_command dg_command_estimate = {
     .outputs = 1,
     .prefix = "dustgas",
     .out_prefix = "dustgas: estimate",
-    .write = write_h5,
 };

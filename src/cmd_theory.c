@@ -1,5 +1,5 @@
-/* cmd_theory.c: the kinetic-theory engines steady and evolve with their commands' hooks
- * (dg_command_steady, dg_command_evolve: -o; the driver is command.c), and the eps subcommand. */
+/* cmd_theory.c: the kinetic-theory engines steady and evolve with their commands
+ * (dg_command_steady, dg_command_evolve; the driver is command.c), and the eps subcommand. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -78,8 +78,6 @@ static void warn_validity(struct dg_record *rec, const struct dg_mixture *mx,
            "exact", sth, r->s_valid);
 }
 
-/* The version of steady's HDF5 layout (docs/outputs.md): raised when a dataset changes. */
-#define DG_STEADY_LAYOUT 1
 #define DG_STEADY_NOTE_K 2000 /* from here a Newton iteration takes seconds: say so first */
 
 static void steady_progress(void *progress, int iterations, double residual, double wall_s) {
@@ -91,25 +89,20 @@ static void sonine_progress(void *progress, int iterations, double residual, dou
                   "%d, residual %.3g, %.1f s", iterations, residual, wall_s);
 }
 
-/* steady -o: the sticking matrix and the bins, handed by the run to the command for the
- * HDF5 file. */
-struct steady_kept {
-  struct dg_sticking st; /* K = 0: no matrix (a reduced-unit scene, or output.full = 0) */
-  struct dg_disk d;
-  double *T_eff_K;       /* K x K, T_eff of each pair in K */
-  double *T_K;           /* K, the bins' T_k in K (as the table's T_K) */
-};
-/* The output state of the steady command (io->out): -o asks the run for the matrices, one
- * steady_kept a radius of a radial profile (R radii), else one. */
-struct steady_out {
-  int h5;                   /* 1: -o was given */
-  struct steady_kept *kept; /* filled by the run when h5 */
-  int R;
-};
-
 /* T_eff of bins k, i in K (a bin with itself: T_k exactly) from the reduced T. */
 static double T_eff_K(const struct dg_disk *d, const double *T, int k, int i) {
   return dg_pair_T_eff(d->m_kg[k], d->m_kg[i], T[k] * d->T_g_K, T[i] * d->T_g_K);
+}
+
+/* The newest table's k and i as int axes of its rows, bounce and bounce_self as ints (in
+ * HDF5). */
+static void mark_ints(struct dg_record *rec) {
+  struct dg_record_table *t = &rec->table[rec->ntable - 1];
+  for (int c = 0; !rec->failed && c < t->ncol; c++) {
+    const char *n = t->col[c].name;
+    int axis = !strcmp(n, "k") || !strcmp(n, "i"), flag = !strncmp(n, "bounce", 6);
+    if (axis || flag) t->col[c].flags = DG_COLUMN_INT | (axis ? DG_COLUMN_AXIS : 0);
+  }
 }
 
 /* Disk units: the table of bins in SI, k sigma_m m_kg n_m3 T_K T_over_T_g tau_s, with
@@ -120,7 +113,9 @@ static void disk_table(struct dg_record *rec, const struct theory *t, const doub
   static const char *const cols[] = {"k",     "sigma_m",    "m_kg",         "n_m3",
                                      "T_K",   "T_over_T_g", "tau_s",        "W_ad_self_J",
                                      "f_stick_self", "bounce_self"};
+  dg_record_table(rec, "bins");
   for (size_t c = 0; c < sizeof cols / sizeof *cols; c++) dg_record_column(rec, cols[c], "%.17g", 0);
+  mark_ints(rec);
   const struct dg_disk *d = &t->d;
   int K = t->mx.K;
   for (int k = 0; k < K; k++) {
@@ -132,13 +127,15 @@ static void disk_table(struct dg_record *rec, const struct theory *t, const doub
   }
 }
 
-/* output.pairs = 1: the table of pairs k <= i of the selected bins instead (a record has one
- * table), k i sigma_k_m sigma_i_m T_k_K T_i_K W_ad_J T_eff_K f_stick bounce. */
+/* output.pairs = 1: the table of pairs k <= i of the selected bins instead, k i sigma_k_m
+ * sigma_i_m T_k_K T_i_K W_ad_J T_eff_K f_stick bounce. */
 static void pair_table(struct dg_record *rec, const struct theory *t, const double *T,
                        const struct dg_sticking *sm) {
   static const char *const cols[] = {"k",      "i",     "sigma_k_m", "sigma_i_m", "T_k_K",
                                      "T_i_K",  "W_ad_J", "T_eff_K",  "f_stick",   "bounce"};
+  dg_record_table(rec, "pairs");
   for (size_t c = 0; c < sizeof cols / sizeof *cols; c++) dg_record_column(rec, cols[c], "%.17g", 0);
+  mark_ints(rec);
   const struct dg_disk *d = &t->d;
   int K = t->mx.K;
   for (int k = 0; k < K; k++)
@@ -151,11 +148,66 @@ static void pair_table(struct dg_record *rec, const struct theory *t, const doub
     }
 }
 
+/* The bin axis of the sticking matrices, the table "sticking": k, sigma_m, m_kg and, where
+ * the distribution has edges, sigma_lo_m sigma_hi_m m_lo_kg m_hi_kg, every one an axis. */
+static void bin_axis(struct dg_record *rec, const struct dg_disk *d) {
+  static const char *const cols[] = {"k", "sigma_m", "m_kg", "sigma_lo_m", "sigma_hi_m",
+                                     "m_lo_kg", "m_hi_kg"};
+  static const char *const units[] = {"1 (bin number)", "m (a grain's diameter; radius = sigma/2)",
+                                      "kg", "m (lower diameter edge of the bin)",
+                                      "m (upper diameter edge of the bin)",
+                                      "kg (lower mass edge of the bin)",
+                                      "kg (upper mass edge of the bin)"};
+  int nc = d->sigma_edge_m ? 7 : 3;
+  dg_record_table(rec, "sticking");
+  for (int c = 0; c < nc; c++) {
+    dg_record_column(rec, cols[c], "%.17g", 0);
+    dg_record_column_is(rec, units[c], DG_COLUMN_AXIS | (c ? 0 : DG_COLUMN_INT));
+  }
+  double rho6 = M_PI * d->material.rho_kg_m3 / 6;
+  for (int k = 0; k < d->K; k++) {
+    double lo = d->sigma_edge_m ? d->sigma_edge_m[k] : NAN;
+    double hi = d->sigma_edge_m ? d->sigma_edge_m[k + 1] : NAN;
+    dg_record_row(rec, (double[]){k + 1, d->sigma_m[k], d->m_kg[k], lo, hi, rho6 * lo * lo * lo,
+                                  rho6 * hi * hi * hi});
+  }
+}
+
+/* The whole record of a disk scene's full system (-o): the bin axis and the matrices
+ * sticking/{f_stick,T_eff_K,W_ad_J,v_stick_m_s}[k][i], with v_stick = sqrt(2 W_ad/m_eff) the
+ * normal impact speed below which a pair sticks; `profile`: also the bins' T_K and n_m3 as
+ * bins/T_K[k], bins/n_m3[k] (a radial profile stacks them by radius, steady_profile). */
+static int sticking_matrices(struct dg_record *rec, const struct theory *t, const double *T,
+                             const struct dg_sticking *sm, int profile) {
+  const struct dg_disk *d = &t->d;
+  int K = t->mx.K;
+  static const char *const kk[] = {"sticking", "sticking"};
+  bin_axis(rec, d);
+  long dim[2] = {K, K};
+  double *f = dg_record_matrix(rec, "sticking/f_stick", "1", 2, dim, kk);
+  double *Te = dg_record_matrix(rec, "sticking/T_eff_K", "K", 2, dim, kk);
+  double *W = dg_record_matrix(rec, "sticking/W_ad_J", "J", 2, dim, kk);
+  double *v = dg_record_matrix(rec, "sticking/v_stick_m_s", "m s^-1", 2, dim, kk);
+  double *Tk = profile ? dg_record_matrix(rec, "bins/T_K", "K", 1, dim, kk) : NULL;
+  double *nk = profile ? dg_record_matrix(rec, "bins/n_m3", "m^-3", 1, dim, kk) : NULL;
+  if (!f || !Te || !W || !v || (profile && (!Tk || !nk)))
+    return dg_error_set(DG_EFAIL, "out of memory for the %d x %d sticking matrices", K, K);
+  for (int k = 0; k < K; k++) {
+    if (profile) Tk[k] = T[k] * d->T_g_K, nk[k] = d->n_m3[k];
+    for (int i = 0; i < K; i++) {
+      size_t e = (size_t)k * K + i;
+      double m_eff = d->m_kg[k] * d->m_kg[i] / (d->m_kg[k] + d->m_kg[i]);
+      f[e] = sm->f_stick[e], W[e] = sm->W_ad_J[e], Te[e] = T_eff_K(d, T, k, i);
+      v[e] = sqrt(2 * sm->W_ad_J[e] / m_eff);
+    }
+  }
+  return DG_OK;
+}
+
 /* Disk units: the sticking matrix of the bins at the steady T_k (sticking.h), its summary as
- * scalars and the table (of bins, or of pairs with output.pairs = 1). With `keep`, the matrix
- * and the bins move there. */
-static int disk_sticking(struct dg_record *rec, struct theory *t, const double *T,
-                         struct steady_kept *keep) {
+ * scalars and the table (of bins, or of pairs with output.pairs = 1); `whole` (-o): the
+ * matrices too (1; 2: with the bins' T_K and n_m3, for a radial profile). */
+static int disk_sticking(struct dg_record *rec, struct theory *t, const double *T, int whole) {
   const struct dg_disk *d = &t->d;
   int K = t->mx.K;
   double *TJ = malloc(K * sizeof *TJ);
@@ -171,25 +223,15 @@ static int disk_sticking(struct dg_record *rec, struct theory *t, const double *
     dg_record_num(rec, "f_stick_collisions", sum.f_stick_collisions);
     dg_record_num(rec, "sigma_stick_self_m", sum.sigma_stick_self_m);
     (t->rs.output.pairs ? pair_table : disk_table)(rec, t, T, &sm);
-    if (keep && (!(keep->T_eff_K = malloc((size_t)K * K * sizeof(double))) ||
-                 !(keep->T_K = malloc((size_t)K * sizeof(double)))))
-      st = dg_error_set(DG_EFAIL, "out of memory");
-    if (keep && !st) {
-      for (int k = 0; k < K; k++) keep->T_K[k] = T[k] * d->T_g_K;
-      for (int k = 0; k < K; k++)
-        for (int i = 0; i < K; i++) keep->T_eff_K[(size_t)k * K + i] = T_eff_K(d, T, k, i);
-      keep->st = sm, keep->d = t->d;
-      memset(&t->d, 0, sizeof t->d);
-    } else {
-      dg_sticking_free(&sm);
-    }
+    if (whole) st = sticking_matrices(rec, t, T, &sm, whole == 2);
+    dg_sticking_free(&sm);
   }
   free(TJ);
   return st;
 }
 
-/* The steady state of one scene; `keep`: the sticking matrix moves there (steady -o). */
-static int steady_one(const struct dg_scene *s0, struct dg_record *rec, struct steady_kept *keep,
+/* The steady state of one scene; `whole` as for disk_sticking. */
+static int steady_one(const struct dg_scene *s0, struct dg_record *rec, int whole,
                       const struct dg_progress *progress) {
   struct theory *t;
   int st = build(s0, &t);
@@ -271,9 +313,10 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec, struct s
     }
     if (t->disk) {
       dg_record_num(rec, "T1_K", T[0] * t->d.T_g_K);
-      st = disk_sticking(rec, t, T, keep);
+      st = disk_sticking(rec, t, T, whole);
       goto done;
     }
+    dg_record_table(rec, "species");
     dg_record_column(rec, "k", "%.17g", 0);
     dg_record_column(rec, "n_k", "%.17g", 0);
     dg_record_column(rec, "T_k", "%.17g", 0);
@@ -282,6 +325,7 @@ static int steady_one(const struct dg_scene *s0, struct dg_record *rec, struct s
       dg_record_column(rec, "a2", "%.17g", 0);
       dg_record_column(rec, "T_k_maxwell", "%.17g", 0);
     }
+    mark_ints(rec);
     for (int k = 0; k < mx.K; k++)
       if (dg_scene_species_selected(s, k + 1)) {
         if (sonine)
@@ -296,28 +340,74 @@ done:
   return st;
 }
 
+/* The matrix at `path` of record r, or NULL. */
+static const struct dg_record_matrix *matrix_at(const struct dg_record *r, const char *path) {
+  for (int m = 0; m < r->nmatrix; m++)
+    if (!strcmp(r->matrix[m].path, path)) return &r->matrix[m];
+  return NULL;
+}
+
+/* Radius j's matrices (its record `one`) into the profile's: those named in `stacked` as the
+ * slice j of an [r]... matrix (added at j = 0), the others (the same at every radius) once. */
+static int stack_matrices(struct dg_record *rec, const struct dg_record *one, int j, int R) {
+  static const char *const stacked[] = {"sticking/f_stick", "sticking/T_eff_K", "bins/T_K",
+                                        "bins/n_m3"};
+  for (int m = 0; m < one->nmatrix; m++) {
+    const struct dg_record_matrix *x = &one->matrix[m];
+    int stack = 0;
+    for (size_t q = 0; q < sizeof stacked / sizeof *stacked; q++) stack |= !strcmp(x->path, stacked[q]);
+    if (!stack && j) continue;
+    size_t n = (size_t)x->dim[0] * (x->rank > 1 ? x->dim[1] : 1);
+    long dim[3] = {R, x->dim[0], x->dim[1]};
+    const char *axis[3] = {"profile", x->axis[0], x->axis[1]};
+    double *v = j ? (double *)matrix_at(rec, x->path)->v
+                  : stack ? dg_record_matrix(rec, x->path, x->units, x->rank + 1, dim, axis)
+                          : dg_record_matrix(rec, x->path, x->units, x->rank, x->dim, x->axis);
+    if (!v) return dg_error_set(DG_EFAIL, "out of memory for %s of %d radii", x->path, R);
+    memcpy(v + (stack ? j * n : 0), x->v, n * sizeof *v);
+  }
+  return DG_OK;
+}
+
+/* The table t of another record as a table of rec. */
+static void copy_table(struct dg_record *rec, const struct dg_record_table *t) {
+  dg_record_table(rec, t->name);
+  for (int c = 0; c < t->ncol; c++) {
+    dg_record_column(rec, t->col[c].name, t->col[c].format, t->col[c].species);
+    dg_record_column_is(rec, t->col[c].units, t->col[c].flags);
+  }
+  for (long r = 0; r < t->nrow; r++) dg_record_row(rec, t->cell + (size_t)r * t->ncol);
+}
+
 /* A radial profile (disk.radii_AU): the steady state at each radius, the scene's at
  * disk.r_AU = r, the same computation as one run there. The record: scalars radii, K and the
- * first radius' words (restitution, preset, adhesion, ...), and a row a radius of r_AU T_g_K
- * n_g_m3 T1_K and the sticking summary. With `keep` (an array of radii), each radius'
- * matrices move to its element. */
-static int steady_profile(const struct dg_scene *s0, struct dg_record *rec,
-                          struct steady_kept *keep, const struct dg_progress *progress) {
+ * first radius' words (restitution, preset, adhesion, ...), and the table "profile", a row a
+ * radius of r_AU T_g_K n_g_m3 T1_K and the sticking summary. `whole` (-o): the bin axis and
+ * the matrices, f_stick and T_eff_K as [r][k][i], the bins' T_K and n_m3 as [r][k] (W_ad and
+ * v_stick do not depend on the radius: the first radius'). */
+static int steady_profile(const struct dg_scene *s0, struct dg_record *rec, int whole,
+                          const struct dg_progress *progress) {
   static const char *const cols[] = {"r_AU", "T_g_K", "n_g_m3", "T1_K", "bounce_pair_fraction",
                                      "bounce_collision_fraction", "f_stick_collisions",
                                      "sigma_stick_self_m"};
   enum { NC = sizeof cols / sizeof *cols };
   int R = s0->disk.nradii, st = DG_OK;
   struct dg_scene *sr = malloc(sizeof *sr);
+  struct dg_record first;
   if (!sr) return dg_error_set(DG_EFAIL, "out of memory");
+  dg_record_init(&first, rec->command, s0);
   dg_record_num(rec, "radii", R);
-  for (int c = 0; c < NC; c++) dg_record_column(rec, cols[c], "%.17g", 0);
+  dg_record_table(rec, "profile");
+  for (int c = 0; c < NC; c++) {
+    dg_record_column(rec, cols[c], "%.17g", 0);
+    if (c == 0) dg_record_column_is(rec, NULL, DG_COLUMN_AXIS);
+  }
   for (int j = 0; j < R && !st; j++) {
     *sr = *s0;
     sr->disk.r_AU = s0->disk.radii[j], sr->disk.nradii = 0;
     struct dg_record one;
     dg_record_init(&one, rec->command, s0);
-    st = steady_one(sr, &one, keep ? &keep[j] : NULL, progress);
+    st = steady_one(sr, &one, whole ? 2 : 0, progress);
     double row[NC] = {s0->disk.radii[j]};
     for (int i = 0; !st && i < one.nscalar; i++) {
       const struct dg_record_scalar *x = &one.scalar[i];
@@ -327,23 +417,24 @@ static int steady_profile(const struct dg_scene *s0, struct dg_record *rec,
       if (j == 0 && !strcmp(x->name, "K")) dg_record_num(rec, "K", x->v);
     }
     if (!st) dg_record_row(rec, row);
-    dg_record_free(&one);
+    if (!st && whole) st = stack_matrices(rec, &one, j, R);
+    if (j == 0) first = one;
+    else dg_record_free(&one);
   }
+  const struct dg_record_table *axis = dg_record_find(&first, "sticking");
+  if (!st && axis) copy_table(rec, axis); /* after the profile's rows: a new table */
+  dg_record_free(&first);
   free(sr);
   return st;
 }
 
-/* With io->out (steady -o: struct steady_out), the matrices are kept there for the file. */
+/* io->whole (steady -o): the whole record, matrices and all. */
 int dg_engine_steady(const struct dg_scene *s0, struct dg_record *rec,
                      const struct dg_engine_io *io) {
   const struct dg_progress *progress = io ? io->progress : NULL;
-  struct steady_out *out = io && io->out && ((struct steady_out *)io->out)->h5 ? io->out : NULL;
-  int R = s0->disk.nradii;
-  if (out && !(out->kept = calloc(R ? R : 1, sizeof *out->kept)))
-    return dg_error_set(DG_EFAIL, "out of memory");
-  if (out) out->R = R;
-  struct steady_kept *keep = out ? out->kept : NULL;
-  return R ? steady_profile(s0, rec, keep, progress) : steady_one(s0, rec, keep, progress);
+  int whole = io && io->whole;
+  return s0->disk.nradii ? steady_profile(s0, rec, whole, progress)
+                         : steady_one(s0, rec, whole, progress);
 }
 
 /* A status after each second of a run over 2 s (the evolve command; not a sweep's points). */
@@ -417,16 +508,20 @@ int dg_engine_evolve(const struct dg_scene *s0, struct dg_record *rec,
   double T1max = 0;
   for (int j = 0; j < done; j++) T1max = fmax(T1max, T[(size_t)j * ny]);
   warn_validity(rec, &mx, &r, T1max);
+  dg_record_table(rec, "temperature");
   dg_record_column(rec, th->disk ? "t_s" : "t", "%.17g", 0);
+  dg_record_column_is(rec, th->disk ? NULL : DG_UNITS_TIME, DG_COLUMN_AXIS);
   for (int c = 0; c < nsel; c++) {
     char name[32];
     snprintf(name, sizeof name, th->disk ? "T_%d_K" : "T_%d", sel[c] + 1);
     dg_record_column(rec, name, "%.17g", sel[c] + 1);
+    dg_record_column_is(rec, th->disk ? NULL : DG_UNITS_ENERGY, 0);
   }
   for (int c = 0; sonine && c < nsel; c++) {
     char name[32];
     snprintf(name, sizeof name, "a2_%d", sel[c] + 1);
     dg_record_column(rec, name, "%.17g", sel[c] + 1);
+    dg_record_column_is(rec, DG_UNITS_A2, 0);
   }
   for (int j = 0; j < done; j++) {
     row[0] = t[j] * tu;
@@ -438,178 +533,6 @@ done:
   free(t), free(T), free(sel), free(row);
   theory_free(th);
   return st;
-}
-
-/* The species columns of the record's table whose names start with `prefix` as the
- * observable `name` of an HDF5 file: time = column 0, value[t][c] = those columns. */
-static int h5_observable(struct dg_h5 *h, const struct dg_record *rec, const char *name,
-                         const char *prefix, const char *const *si) {
-  int ncol = 0;
-  size_t lp = strlen(prefix);
-#define PICK(c) (rec->col[c].species > 0 && !strncmp(rec->col[c].name, prefix, lp))
-  for (int c = 0; c < rec->ncol; c++) ncol += PICK(c);
-  long nt = rec->nrow;
-  double *time = malloc((size_t)(nt ? nt : 1) * sizeof *time);
-  double *v = malloc((size_t)(nt ? nt : 1) * (ncol ? ncol : 1) * sizeof *v);
-  int *ks = malloc((ncol ? ncol : 1) * sizeof *ks), st = DG_OK;
-  if (!time || !v || !ks) st = dg_error_set(DG_EFAIL, "out of memory");
-  for (long j = 0; !st && j < nt; j++) {
-    time[j] = rec->cell[(size_t)j * rec->ncol];
-    for (int c = 0, q = 0; c < rec->ncol; c++)
-      if (PICK(c)) v[(size_t)j * ncol + q++] = rec->cell[(size_t)j * rec->ncol + c];
-  }
-  for (int c = 0, q = 0; !st && c < rec->ncol; c++)
-    if (PICK(c)) ks[q++] = rec->col[c].species;
-#undef PICK
-  if (!st) st = dg_h5_observable(h, name, (int)nt, time, ncol, ks, v, si);
-  free(time), free(v), free(ks);
-  return st;
-}
-
-/* evolve -o: the observable "temperature" (columns T_k), with the Sonine closure also "a2"
- * (columns a2_k, dimensionless), and the attribute steps. */
-static int write_temperature_h5(const char *path, const struct dg_record *rec) {
-  struct dg_h5 *h;
-  int st = dg_h5_open(&h, path, rec->command, rec->scene);
-  if (!st) {
-    static const char *const si[] = {"s", "K"}, *const si_a2[] = {"s", "1"};
-    int disk = rec->ncol > 0 && !strcmp(rec->col[0].name, "t_s");
-    st = h5_observable(h, rec, "temperature", "T_", disk ? si : NULL);
-    if (!st && rec->scene->theory.closure == DG_CLOSURE_SONINE)
-      st = h5_observable(h, rec, "a2", "a2_", disk ? si_a2 : NULL);
-    for (int i = 0; !st && i < rec->nscalar; i++)
-      if (!strcmp(rec->scalar[i].name, "steps"))
-        st = dg_h5_attr_double(h, "steps", rec->scalar[i].v);
-    int st2 = dg_h5_close(h, st == DG_OK);
-    if (!st) st = st2;
-  }
-  return st;
-}
-
-/* The sticking matrices of the bins, sticking/{f_stick,W_ad_J,T_eff_K,v_stick_m_s}[k][i],
- * with v_stick = sqrt(2 W_ad/m_eff) the normal impact speed below which a pair sticks; the bin
- * axis sticking/{k,sigma_m,m_kg}[k] (and the bin edges sigma_lo_m, sigma_hi_m, m_lo_kg,
- * m_hi_kg where the distribution has edges) as dimension scales of every bin axis. R > 0: a
- * radial profile, kept[0..R-1] at the radii of profile/r_AU (written before, the scale of
- * axis r): f_stick and T_eff_K are [r][k][i], and bins/{T_K,n_m3}[r][k] are added (W_ad and
- * v_stick do not depend on the radius: kept[0]'s). */
-static int write_sticking_h5(struct dg_h5 *h, const struct steady_kept *kept, int R) {
-  const struct dg_sticking *sm = &kept->st;
-  const struct dg_disk *d = &kept->d;
-  int K = sm->K, nr = R ? R : 1;
-  size_t n = (size_t)K * K;
-  double *v = malloc(n * sizeof *v), *e = malloc(4 * (size_t)K * sizeof *e);
-  double *f = malloc(nr * n * sizeof *f), *T = malloc(nr * n * sizeof *T);
-  double *Tk = malloc((size_t)nr * K * sizeof *Tk), *nk = malloc((size_t)nr * K * sizeof *nk);
-  int *k1 = malloc((size_t)K * sizeof *k1);
-  int st = v && e && f && T && Tk && nk && k1 ? DG_OK : dg_error_set(DG_EFAIL, "out of memory");
-  for (int k = 0; !st && k < K; k++) {
-    k1[k] = k + 1;
-    for (int i = 0; i < K; i++) {
-      double m_eff = d->m_kg[k] * d->m_kg[i] / (d->m_kg[k] + d->m_kg[i]);
-      v[(size_t)k * K + i] = sqrt(2 * sm->W_ad_J[(size_t)k * K + i] / m_eff);
-    }
-  }
-  for (int r = 0; !st && r < nr; r++) {
-    memcpy(f + r * n, kept[r].st.f_stick, n * sizeof *f);
-    memcpy(T + r * n, kept[r].T_eff_K, n * sizeof *T);
-    for (int k = 0; k < K; k++)
-      Tk[(size_t)r * K + k] = kept[r].T_K[k], nk[(size_t)r * K + k] = kept[r].d.n_m3[k];
-  }
-  static const char *const mats[] = {"sticking/f_stick", "sticking/T_eff_K", "sticking/W_ad_J",
-                                     "sticking/v_stick_m_s", "bins/T_K", "bins/n_m3"};
-  const double *mv[] = {f, T, sm->W_ad_J, v, Tk, nk};
-  const char *mu[] = {"1", "K", "J", "m s^-1", "K", "m^-3"};
-  int nmat = R ? 6 : 4, lead[6]; /* lead: 1 if the matrix has the axis r first */
-  for (int j = 0; !st && j < nmat; j++) {
-    lead[j] = R && j != 2 && j != 3;
-    int bins = j < 4 ? 2 : 1;
-    long dims[3] = {R, K, K};
-    st = dg_h5_array_double(h, mats[j], lead[j] + bins, dims + !lead[j], mv[j], mu[j]);
-  }
-  if (!st) st = dg_h5_array_int(h, "sticking/k", 1, (long[]){K}, k1, "1 (bin number)");
-  if (!st) st = dg_h5_column_double(h, "sticking/sigma_m", K, d->sigma_m);
-  if (!st) st = dg_h5_column_double(h, "sticking/m_kg", K, d->m_kg);
-  static const char *const axes[][2] = {
-      {"sticking/k", "bin k"},
-      {"sticking/sigma_m", "diameter of bin k [m]"},
-      {"sticking/m_kg", "mass of bin k [kg]"},
-      {"sticking/sigma_lo_m", "lower diameter edge of bin k [m]"},
-      {"sticking/sigma_hi_m", "upper diameter edge of bin k [m]"},
-      {"sticking/m_lo_kg", "lower mass edge of bin k [kg]"},
-      {"sticking/m_hi_kg", "upper mass edge of bin k [kg]"}};
-  int naxes = d->sigma_edge_m ? 7 : 3;
-  if (!st && d->sigma_edge_m) {
-    double rho6 = M_PI * d->material.rho_kg_m3 / 6;
-    for (int k = 0; k < K; k++) {
-      double lo = d->sigma_edge_m[k], hi = d->sigma_edge_m[k + 1];
-      e[k] = lo, e[K + k] = hi, e[2 * K + k] = rho6 * lo * lo * lo, e[3 * K + k] = rho6 * hi * hi * hi;
-    }
-    for (int j = 0; !st && j < 4; j++) st = dg_h5_column_double(h, axes[3 + j][0], K, e + j * K);
-  }
-  for (int a = 0; !st && a < naxes; a++) st = dg_h5_scale(h, axes[a][0], axes[a][1]);
-  for (int j = 0; !st && j < nmat; j++) {
-    int bins = j < 4 ? 2 : 1;
-    for (int a = 0; !st && a < bins * naxes; a++)
-      st = dg_h5_attach(h, mats[j], lead[j] + a % bins, axes[a / bins][0]);
-    if (!st && lead[j]) st = dg_h5_attach(h, mats[j], 0, "profile/r_AU");
-  }
-  free(v), free(e), free(f), free(T), free(Tk), free(nk), free(k1);
-  return st;
-}
-
-/* steady -o: the scalars as root attributes, the layout (layout = "dustgas steady", or
- * "dustgas steady profile" for R > 0 radii of kept[0..R-1] with the table in profile/,
- * layout_version) and the size convention, the table as one dataset a column (bins/, pairs/
- * with output.pairs = 1, species/ in reduced units; k, i, bounce as ints, k and i its row
- * scales) and for a disk scene's full system the sticking matrices (write_sticking_h5). */
-static int write_steady_h5(const char *path, const struct dg_record *rec,
-                           const struct steady_kept *kept, int R) {
-  const struct dg_sticking *sm = &kept->st;
-  struct dg_h5 *h;
-  int st = dg_h5_open(&h, path, rec->command, rec->scene);
-  if (!st) {
-    static const char *const ints[] = {"k", "i", "bounce", "bounce_self", NULL};
-    static const char *const rows[] = {"k", "i", NULL}, *const radii[] = {"r_AU", NULL};
-    st = dg_record_h5_attrs(h, rec);
-    if (!st) st = dg_h5_attr_string(h, "layout", R ? "dustgas steady profile" : "dustgas steady");
-    if (!st) st = dg_h5_attr_int(h, "layout_version", DG_STEADY_LAYOUT);
-    if (!st && sm->K)
-      st = dg_h5_attr_string(h, "convention", "sigma is a grain's diameter (radius = "
-                             "sigma/2); axes [k][i] are bins k, i = 1..K by increasing size");
-    const char *group = R ? "profile" : rec->scene->output.pairs ? "pairs" : sm->K ? "bins" : "species";
-    if (!st && rec->ncol) st = dg_record_h5_table_axes(h, rec, group, ints, R ? radii : rows);
-    if (!st && sm->K) st = write_sticking_h5(h, kept, R);
-    int st2 = dg_h5_close(h, st == DG_OK);
-    if (!st) st = st2;
-  }
-  return st;
-}
-
-/* steady: -o asks the run for the matrices (struct steady_out). */
-static int steady_setup(void *out, const struct dg_args *a) {
-  ((struct steady_out *)out)->h5 = a->out != NULL;
-  return DG_OK;
-}
-
-static int steady_write(void *out, const struct dg_args *a, const struct dg_record *rec) {
-  const struct steady_out *o = out;
-  return a->out ? write_steady_h5(a->out, rec, o->kept, o->R) : DG_OK;
-}
-
-static void steady_release(void *out) {
-  struct steady_out *o = out;
-  for (int j = 0; o->kept && j < (o->R ? o->R : 1); j++) {
-    dg_sticking_free(&o->kept[j].st);
-    dg_disk_free(&o->kept[j].d);
-    free(o->kept[j].T_eff_K), free(o->kept[j].T_K);
-  }
-  free(o->kept);
-}
-
-static int evolve_write(void *out, const struct dg_args *a, const struct dg_record *rec) {
-  (void)out;
-  return a->out ? write_temperature_h5(a->out, rec) : DG_OK;
 }
 
 const struct dg_command dg_command_steady = {
@@ -624,28 +547,23 @@ const struct dg_command dg_command_steady = {
             "bounce_pair_fraction bounce_collision_fraction f_stick_collisions\n"
             "sigma_stick_self_m; output.pairs = 1: a table of the pairs k <= i "
             "instead.\nWith -o, an HDF5 file: the scalars as attributes, the table, "
-            "and\nsticking/{f_stick,W_ad_J,T_eff_K}[k][i], sticking/{sigma_m,m_kg}.",
+            "and\nsticking/{f_stick,W_ad_J,T_eff_K,v_stick_m_s}[k][i], sticking/{k,sigma_m,m_kg}.",
     .options = dg_args_h5,
     .outputs = 1,
     .prefix = "dustgas steady",
     .out_prefix = "dustgas steady",
-    .out_size = sizeof(struct steady_out),
-    .setup = steady_setup,
-    .write = steady_write,
-    .release = steady_release,
 };
 
 const struct dg_command dg_command_evolve = {
     .help = "Integrate the temperature equations, Eq. sys, from T_k(0) = evolve.T0 "
             "with a\nGSL odeiv2 stepper (implicit ones get the analytic Jacobian). "
             "Writes a table\nt T_k... at the sample times (stdout) and, with -o, an "
-            "HDF5 file with\nobservables/temperature/{time,value,species}, "
-            "value[t][k].",
+            "HDF5 file with the\nscalars as attributes and the table as "
+            "temperature/{t,T_1,...}.",
     .options = dg_args_h5,
     .outputs = 1,
     .prefix = "dustgas evolve",
     .out_prefix = "dustgas evolve",
-    .write = evolve_write,
 };
 
 /* eps against the normal impact speed v_n of the monomer pair, s = sqrt(akappa) v_n^(1/10):

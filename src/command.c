@@ -1,5 +1,5 @@
 /* command.c: the driver of every engine's subcommand (commands.h): parse, load, require, run,
- * the options' outputs, print; and the progress callback it installs (engine.h). */
+ * the HDF5 file of -o, print; and the progress callback it installs (engine.h). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -38,7 +38,7 @@ static int run(const struct dg_engine *e, const struct dg_args *a, const struct 
   const struct dg_command *c = e->command;
   int shown = 0;
   struct dg_progress p = {report, &shown, isatty(2)};
-  struct dg_engine_io io = {&p, out};
+  struct dg_engine_io io = {&p, out, a->out != NULL};
   struct dg_record rec;
   dg_record_init(&rec, e->name, s);
   if (c->interrupt) c->interrupt(out, 1);
@@ -46,9 +46,9 @@ static int run(const struct dg_engine *e, const struct dg_args *a, const struct 
   if (!st) st = e->run(s, &rec, &io);
   if (c->interrupt) c->interrupt(out, 0);
   if (rec.note[0]) fprintf(stderr, "dustgas %s: %s\n", e->name, rec.note);
-  if (!st && c->write) st = c->write(out, a, &rec);
+  if (!st && a->out) st = dg_record_h5(a->out, &rec);
   if (!st || (c->print_failed && rec.nscalar)) {
-    int st2 = dg_record_write(stdout, &rec);
+    int st2 = dg_record_write(stdout, &rec, NULL);
     if (!st) st = st2;
   }
   if (st) fprintf(stderr, "%s: %s\n", c->prefix, dg_error_message());
@@ -73,7 +73,6 @@ int dg_command_run(const struct dg_engine *e, int argc, char **argv) {
   if (st) fprintf(stderr, "%s: %s\n", c->out_prefix, dg_error_message());
   if (!st) st = check_options(c, out, &a);
   if (!st && !(st = dg_args_scene(&a, s))) st = run(e, &a, s, out);
-  if (c->release && out) c->release(out);
   free(out);
   free(s);
   return st;

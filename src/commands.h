@@ -9,8 +9,9 @@ struct dg_record;
 
 /* The command of an engine (engine.h, its entry's `command`): what it adds to the driver
  * dg_command_run. The driver parses the command line, loads the scene, runs the engine's
- * require and run, prints the record's note on stderr, calls `write` for the options' outputs
- * and prints the record on stdout; these are the parts that differ between engines. */
+ * require and run, prints the record's note on stderr, writes the whole record to the HDF5
+ * file of -o (dg_record_h5) and prints the record on stdout; these are the parts that differ
+ * between engines. */
 struct dg_command {
   const char *help;            /* the description of NAME --help */
   const char *const *options;  /* its options, "-o OUT.h5" ... (struct dg_args), NULL-ended */
@@ -25,10 +26,6 @@ struct dg_command {
   int (*setup)(void *out, const struct dg_args *a);
   /* Around require and run (1 before, 0 after): dsmc's SIGINT handler. NULL: none. */
   void (*interrupt)(void *out, int on);
-  /* After a successful run: the outputs its options ask for (-o). NULL: none. */
-  int (*write)(void *out, const struct dg_args *a, const struct dg_record *r);
-  /* Frees what the run left in the output state. NULL: nothing to free. */
-  void (*release)(void *out);
 };
 extern const struct dg_command dg_command_estimate, dg_command_steady, dg_command_evolve,
     dg_command_dsmc;

@@ -27,8 +27,10 @@ void dg_progress_say(const struct dg_progress *p, int kind, const char *fmt, ...
  * outputs beyond the record). */
 struct dg_engine_io {
   const struct dg_progress *progress; /* NULL: quiet */
-  void *out; /* the engine's outputs beyond the record that the command's options ask for
-                (its struct, zeroed, of the command's out_size bytes: commands.h); NULL: none */
+  void *out;   /* the command's option state (its struct, zeroed, of the command's out_size
+                  bytes: commands.h); NULL: none */
+  int whole;   /* 1: the whole record is written (-o, or a sweep collecting a table other
+                  than the first): the engine adds its tables and matrices beyond the first */
 };
 
 struct dg_command; /* the engine's command: help, options and their hooks (commands.h) */
@@ -44,13 +46,18 @@ struct dg_engine {
   const char *sections;
   int (*require)(const struct dg_scene *s);
   int (*run)(const struct dg_scene *s, struct dg_record *r, const struct dg_engine_io *io);
-  int row_all; /* 1: no column of its table is named as one of its scalars, so a sweep can
-                  collect every row (sweep.row = all; test_engine checks it) */
+  int row_all; /* 1: no column of its first table nor of `tables` is named as one of its
+                  scalars, so a sweep can collect every row (sweep.row = all; test_engine
+                  checks it) */
+  const char *tables; /* its tables beyond the first that a sweep can collect (sweep.table),
+                         space-separated ("": none) */
   const struct dg_command *command;
 };
 
 /* The engine table (engine.c), ended by an entry with name NULL. */
 extern const struct dg_engine dg_engines[];
+/* 1 if `table` is one of e->tables. */
+int dg_engine_table(const struct dg_engine *e, const char *table);
 /* The engine called `name`, or NULL. */
 const struct dg_engine *dg_engine_find(const char *name);
 /* "estimate, steady, evolve, dsmc" (the names joined by `sep`), for messages and help. */

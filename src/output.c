@@ -1,4 +1,4 @@
-/* output.c: atomic files, the TSV contract (README.md, "Output files") and HDF5 files, H5MD-style.
+/* output.c: atomic files, the TSV contract (README.md, "Output files") and HDF5 files.
  * Every file is written under a temporary name in the same folder and renamed when complete,
  * so an interrupted run never leaves a file that looks finished; the temporaries of killed
  * writers are removed by the next writer of the same file. Only a regular file (or the
@@ -145,6 +145,7 @@ int dg_h5_open(struct dg_h5 **hp, const char *path, const char *command,
   if (!st) st = attr_string((*hp)->file, "command", command);
   if (!st) st = attr_string((*hp)->file, "scene", s->resolved);
   if (!st) st = attr_string((*hp)->file, "scene_path", s->path);
+  if (!st) st = attr_string((*hp)->file, "overrides", s->overrides[0] ? s->overrides : "none");
   if (st && *hp) dg_h5_close(*hp, 0), *hp = NULL;
   return st;
 }
@@ -203,14 +204,6 @@ static herr_t write_dataset(hid_t loc, const char *name, hid_t type, int rank,
   return e;
 }
 
-/* Units of an observable's values (reduced units: k_B = 1, the scene's m1, sigma1, T_g). */
-static const char *observable_units(const char *name) {
-  if (!strcmp(name, "temperature")) return "reduced energy (k_B = 1, the unit of gas.T_g)";
-  if (!strcmp(name, "a2")) return "1 (Sonine coefficient)";
-  if (!strcmp(name, "collisions_by_pair")) return "1 (collisions)";
-  return "reduced";
-}
-
 /* Units of a table column from its name's suffix (the TSV contract puts them there). */
 static const char *column_units(const char *path) {
   static const char *const suffix[][2] = {
@@ -224,29 +217,6 @@ static const char *column_units(const char *path) {
     if (n > k && !strcmp(path + n - k, suffix[i][0])) return suffix[i][1];
   }
   return "1 or reduced units, as its name in the TSV (docs)";
-}
-
-int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *time, int ncol,
-                     const int *species, const double *value, const char *const *si_units) {
-  char group[256];
-  snprintf(group, sizeof group, "observables/%s", name);
-  hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
-  H5Pset_create_intermediate_group(lcpl, 1);
-  hid_t g = H5Gcreate2(h->file, group, lcpl, H5P_DEFAULT, H5P_DEFAULT);
-  H5Pclose(lcpl);
-  if (g < 0) return dg_error_set(DG_EFAIL, "HDF5: cannot create %s", group);
-  hsize_t dt[1] = {(hsize_t)nt}, dv[2] = {(hsize_t)nt, (hsize_t)ncol}, ds[1] = {(hsize_t)ncol};
-  herr_t e = write_dataset(g, "time", H5T_NATIVE_DOUBLE, 1, dt, time,
-                           si_units ? si_units[0]
-                                    : "reduced time L sqrt(M/E) (the scene's sigma1, m1, T_g unit)");
-  if (e >= 0)
-    e = write_dataset(g, "value", H5T_NATIVE_DOUBLE, 2, dv, value,
-                      si_units ? si_units[1] : observable_units(name));
-  if (e >= 0 && species)
-    e = write_dataset(g, "species", H5T_NATIVE_INT, 1, ds, species,
-                      "1 (species k; collisions_by_pair: i 65536 + k)");
-  H5Gclose(g);
-  return e < 0 ? dg_error_set(DG_EFAIL, "HDF5: cannot write %s", group) : DG_OK;
 }
 
 /* Create the groups of `path` ("a/b/name") and return the group that holds `name`. */
@@ -277,12 +247,6 @@ static int dataset_double(struct dg_h5 *h, const char *path, int rank, const hsi
 int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v) {
   hsize_t dim[1] = {(hsize_t)n};
   return dataset_double(h, path, 1, dim, v, column_units(path));
-}
-
-int dg_h5_matrix_double(struct dg_h5 *h, const char *path, long rows, long cols,
-                        const double *v, const char *units) {
-  hsize_t dim[2] = {(hsize_t)rows, (hsize_t)cols};
-  return dataset_double(h, path, 2, dim, v, units ? units : column_units(path));
 }
 
 int dg_h5_column_string(struct dg_h5 *h, const char *path, long n, char *const *v) {

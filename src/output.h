@@ -22,27 +22,20 @@ void dg_tsv_scalar_str(FILE *f, const char *name, const char *v);
  * scene's command-line overrides ("none", or s->overrides). */
 void dg_tsv_preamble(FILE *f, const char *command, const struct dg_scene *s);
 
-/* HDF5 output, H5MD-style: observables/<name>/{time,value} with value[t][j] for the selected
- * columns (species numbers k in observables/<name>/species). The file is written under a
+/* HDF5 output (a record's file: dg_record_h5, record.h). The file is written under a
  * temporary name and renamed by dg_h5_close(h, 1); dg_h5_close(h, 0) removes it. The root
- * carries attributes program, version, command, scene (the resolved INI text). */
+ * carries attributes program, version, command, scene (the resolved INI text), scene_path
+ * and overrides. */
 struct dg_h5;
 int dg_h5_open(struct dg_h5 **h, const char *path, const char *command, const struct dg_scene *s);
 int dg_h5_attr_double(struct dg_h5 *h, const char *name, double v);
 int dg_h5_attr_string(struct dg_h5 *h, const char *name, const char *v);
-/* si_units: NULL for reduced units, else the units of time and of the values ({"s", "K"}). */
-int dg_h5_observable(struct dg_h5 *h, const char *name, int nt, const double *time, int ncol,
-                     const int *species, const double *value, const char *const *si_units);
 int dg_h5_close(struct dg_h5 *h, int commit);
 /* A file with only the program and version attributes (dg_h5_open adds command and scene),
  * and 1-D datasets at `path` ("columns/T_g_K"; groups are created as needed). */
 int dg_h5_open_bare(struct dg_h5 **h, const char *path);
 int dg_h5_column_double(struct dg_h5 *h, const char *path, long n, const double *v);
 int dg_h5_column_string(struct dg_h5 *h, const char *path, long n, char *const *v);
-/* A rows x cols dataset v[r * cols + c] at `path`, with `units` (NULL: from the name's
- * suffix, as a column's). */
-int dg_h5_matrix_double(struct dg_h5 *h, const char *path, long rows, long cols,
-                        const double *v, const char *units);
 /* Datasets of rank 1..3 (dims[0] slowest) of doubles (units NULL: from the name's suffix)
  * or of ints; an int root attribute. */
 int dg_h5_array_double(struct dg_h5 *h, const char *path, int rank, const long *dims,

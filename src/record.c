@@ -1,5 +1,5 @@
-/* record.c: the result record of an engine (engine.h) and its two writers, the TSV contract
- * and HDF5 root attributes. */
+/* record.c: the result record of an engine (record.h) and its two writers, the TSV contract
+ * and the HDF5 file of the whole record. */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,8 +15,8 @@ void dg_record_init(struct dg_record *r, const char *command, const struct dg_sc
 
 void dg_record_free(struct dg_record *r) {
   free(r->scalar);
-  free(r->col);
-  free(r->cell);
+  for (int t = 0; t < r->ntable; t++) free(r->table[t].col), free(r->table[t].cell);
+  for (int m = 0; m < r->nmatrix; m++) free(r->matrix[m].v);
   dg_record_init(r, r->command, r->scene);
 }
 
@@ -54,35 +54,81 @@ void dg_record_note(struct dg_record *r, const char *fmt, ...) {
   va_end(ap);
 }
 
-void dg_record_column(struct dg_record *r, const char *name, const char *format, int species) {
+void dg_record_table(struct dg_record *r, const char *name) {
   if (r->failed) return;
-  struct dg_record_column *p = realloc(r->col, (size_t)(r->ncol + 1) * sizeof *p);
+  if (r->ntable == DG_RECORD_TABLES) {
+    r->failed = 1; /* an engine's schema has more tables than a record holds */
+    return;
+  }
+  struct dg_record_table *t = &r->table[r->ntable++];
+  memset(t, 0, sizeof *t);
+  snprintf(t->name, sizeof t->name, "%s", name);
+}
+
+/* The table columns and rows go to (NULL: none begun, or the record failed). */
+static struct dg_record_table *newest(struct dg_record *r) {
+  return r->failed || !r->ntable ? NULL : &r->table[r->ntable - 1];
+}
+
+void dg_record_column(struct dg_record *r, const char *name, const char *format, int species) {
+  struct dg_record_table *t = newest(r);
+  if (!t) return;
+  struct dg_record_column *p = realloc(t->col, (size_t)(t->ncol + 1) * sizeof *p);
   if (!p) {
     r->failed = 1;
     return;
   }
-  r->col = p;
-  struct dg_record_column *c = &r->col[r->ncol++];
+  t->col = p;
+  struct dg_record_column *c = &t->col[t->ncol++];
+  memset(c, 0, sizeof *c);
   snprintf(c->name, sizeof c->name, "%s", name);
   c->format = format;
   c->species = species;
 }
 
+void dg_record_column_is(struct dg_record *r, const char *units, unsigned flags) {
+  struct dg_record_table *t = newest(r);
+  if (t && t->ncol) t->col[t->ncol - 1].units = units, t->col[t->ncol - 1].flags = flags;
+}
+
 void dg_record_row(struct dg_record *r, const double *v) {
-  if (r->failed || !r->ncol) return;
-  if (r->nrow == r->row_cap) {
-    long cap = r->row_cap ? 2 * r->row_cap : 64;
-    double *p = realloc(r->cell, (size_t)cap * r->ncol * sizeof *p);
+  struct dg_record_table *t = newest(r);
+  if (!t || !t->ncol) return;
+  if (t->nrow == t->row_cap) {
+    long cap = t->row_cap ? 2 * t->row_cap : 64;
+    double *p = realloc(t->cell, (size_t)cap * t->ncol * sizeof *p);
     if (!p) {
       r->failed = 1;
       return;
     }
-    r->cell = p, r->row_cap = cap;
+    t->cell = p, t->row_cap = cap;
   }
-  memcpy(r->cell + (size_t)r->nrow++ * r->ncol, v, (size_t)r->ncol * sizeof *v);
+  memcpy(t->cell + (size_t)t->nrow++ * t->ncol, v, (size_t)t->ncol * sizeof *v);
 }
 
-int dg_record_write(FILE *f, const struct dg_record *r) {
+const struct dg_record_table *dg_record_find(const struct dg_record *r, const char *name) {
+  for (int t = 0; t < r->ntable; t++)
+    if (!name || !strcmp(r->table[t].name, name)) return &r->table[t];
+  return NULL;
+}
+
+double *dg_record_matrix(struct dg_record *r, const char *path, const char *units, int rank,
+                         const long *dim, const char *const *axis) {
+  if (r->failed) return NULL;
+  if (r->nmatrix == DG_RECORD_MATRICES || rank < 1 || rank > 3) return r->failed = 1, NULL;
+  struct dg_record_matrix *m = &r->matrix[r->nmatrix];
+  memset(m, 0, sizeof *m);
+  size_t n = 1;
+  for (int d = 0; d < rank; d++) n *= (size_t)dim[d], m->dim[d] = dim[d];
+  if (!(m->v = calloc(n ? n : 1, sizeof *m->v))) return r->failed = 1, NULL;
+  snprintf(m->path, sizeof m->path, "%s", path);
+  m->units = units, m->rank = rank;
+  for (int d = 0; axis && d < rank; d++) m->axis[d] = axis[d];
+  r->nmatrix++;
+  return m->v;
+}
+
+int dg_record_write(FILE *f, const struct dg_record *r, const char *table) {
   if (r->failed) return dg_error_set(DG_EFAIL, "%s: out of memory for the results", r->command);
   dg_tsv_preamble(f, r->command, r->scene);
   for (int i = 0; i < r->nscalar; i++) {
@@ -90,61 +136,51 @@ int dg_record_write(FILE *f, const struct dg_record *r) {
     if (x->is_text) dg_tsv_scalar_str(f, x->name, x->text);
     else dg_tsv_scalar(f, x->name, x->v);
   }
-  if (r->ncol) {
-    for (int c = 0; c < r->ncol; c++) fprintf(f, "%s%s", c ? "\t" : "", r->col[c].name);
+  const struct dg_record_table *t = dg_record_find(r, table);
+  if (t && t->ncol) {
+    for (int c = 0; c < t->ncol; c++) fprintf(f, "%s%s", c ? "\t" : "", t->col[c].name);
     fputc('\n', f);
   }
-  for (long i = 0; i < r->nrow; i++)
-    for (int c = 0; c < r->ncol; c++) {
+  for (long i = 0; t && i < t->nrow; i++)
+    for (int c = 0; c < t->ncol; c++) {
       if (c) fputc('\t', f);
-      fprintf(f, r->col[c].format, r->cell[(size_t)i * r->ncol + c]);
-      if (c == r->ncol - 1) fputc('\n', f);
+      fprintf(f, t->col[c].format, t->cell[(size_t)i * t->ncol + c]);
+      if (c == t->ncol - 1) fputc('\n', f);
     }
   return fflush(f) || ferror(f) ? dg_error_set(DG_EFAIL, "%s: cannot write the table",
                                                r->command)
                                 : DG_OK;
 }
 
-int dg_record_h5_attrs(struct dg_h5 *h, const struct dg_record *r) {
-  int st = DG_OK;
-  for (int i = 0; i < r->nscalar && !st; i++) {
-    const struct dg_record_scalar *x = &r->scalar[i];
-    st = x->is_text ? dg_h5_attr_string(h, x->name, x->text) : dg_h5_attr_double(h, x->name, x->v);
-  }
-  return st;
-}
+/* ---- HDF5 ------------------------------------------------------------------------------- */
+/* The version of the layout dg_record_h5 writes (docs/outputs.md): raised when it changes. */
+#define DG_RECORD_LAYOUT 2
 
-static int named(const char *const *names, const char *name) {
-  for (; names && *names; names++)
-    if (!strcmp(*names, name)) return 1;
-  return 0;
-}
-
-/* The table, with the columns named in `ints` as ints and those named in `axes` as dimension
- * scales attached to every other column (NULL, NULL: all doubles, no scales). */
-static int h5_table(struct dg_h5 *h, const struct dg_record *r, const char *group,
-                    const char *const *ints, const char *const *axes) {
-  double *v = malloc((r->nrow ? r->nrow : 1) * sizeof *v);
-  int *iv = malloc((r->nrow ? r->nrow : 1) * sizeof *iv);
+/* Table t as the group t->name: a dataset a column, then each axis a dimension scale (named
+ * as its column) of the table's other columns. */
+static int h5_table(struct dg_h5 *h, const struct dg_record_table *t) {
+  double *v = malloc((t->nrow ? t->nrow : 1) * sizeof *v);
+  int *iv = malloc((t->nrow ? t->nrow : 1) * sizeof *iv);
   int st = v && iv ? DG_OK : dg_error_set(DG_EFAIL, "out of memory");
-  char name[160], scale[160];
-  for (int c = 0; c < r->ncol && !st; c++) {
-    snprintf(name, sizeof name, "%s/%s", group, r->col[c].name);
-    for (long i = 0; i < r->nrow; i++) v[i] = r->cell[(size_t)i * r->ncol + c];
-    if (named(ints, r->col[c].name)) {
-      for (long i = 0; i < r->nrow; i++) iv[i] = (int)v[i];
-      st = dg_h5_array_int(h, name, 1, (long[]){r->nrow}, iv, "1");
+  char name[2 * DG_RECORD_NAME + 2], scale[2 * DG_RECORD_NAME + 2];
+  for (int c = 0; c < t->ncol && !st; c++) {
+    const struct dg_record_column *col = &t->col[c];
+    snprintf(name, sizeof name, "%s/%s", t->name, col->name);
+    for (long i = 0; i < t->nrow; i++) v[i] = t->cell[(size_t)i * t->ncol + c];
+    if (col->flags & DG_COLUMN_INT) {
+      for (long i = 0; i < t->nrow; i++) iv[i] = (int)v[i];
+      st = dg_h5_array_int(h, name, 1, (long[]){t->nrow}, iv, col->units ? col->units : "1");
     } else {
-      st = dg_h5_column_double(h, name, r->nrow, v);
+      st = dg_h5_array_double(h, name, 1, (long[]){t->nrow}, v, col->units);
     }
-    if (!st && named(axes, r->col[c].name)) st = dg_h5_scale(h, name, r->col[c].name);
+    if (!st && col->flags & DG_COLUMN_AXIS) st = dg_h5_scale(h, name, col->name);
   }
-  for (int c = 0; c < r->ncol && !st; c++) {
-    if (named(axes, r->col[c].name)) continue;
-    snprintf(name, sizeof name, "%s/%s", group, r->col[c].name);
-    for (int a = 0; a < r->ncol && !st; a++)
-      if (named(axes, r->col[a].name)) {
-        snprintf(scale, sizeof scale, "%s/%s", group, r->col[a].name);
+  for (int c = 0; c < t->ncol && !st; c++) {
+    if (t->col[c].flags & DG_COLUMN_AXIS) continue;
+    snprintf(name, sizeof name, "%s/%s", t->name, t->col[c].name);
+    for (int a = 0; a < t->ncol && !st; a++)
+      if (t->col[a].flags & DG_COLUMN_AXIS) {
+        snprintf(scale, sizeof scale, "%s/%s", t->name, t->col[a].name);
         st = dg_h5_attach(h, name, 0, scale);
       }
   }
@@ -152,13 +188,39 @@ static int h5_table(struct dg_h5 *h, const struct dg_record *r, const char *grou
   return st;
 }
 
-int dg_record_h5_table(struct dg_h5 *h, const struct dg_record *r, const char *group) {
-  return h5_table(h, r, group, NULL, NULL);
+/* Matrix m as a dataset, each dimension with the axes of its table attached. */
+static int h5_matrix(struct dg_h5 *h, const struct dg_record *r, const struct dg_record_matrix *m) {
+  int st = dg_h5_array_double(h, m->path, m->rank, m->dim, m->v, m->units);
+  char scale[2 * DG_RECORD_NAME + 2];
+  for (int d = 0; d < m->rank && !st; d++) {
+    const struct dg_record_table *t = m->axis[d] ? dg_record_find(r, m->axis[d]) : NULL;
+    if (m->axis[d] && !t)
+      return dg_error_set(DG_EFAIL, "%s: no table %s for the axes of %s", r->command,
+                          m->axis[d], m->path);
+    for (int a = 0; t && a < t->ncol && !st; a++)
+      if (t->col[a].flags & DG_COLUMN_AXIS) {
+        snprintf(scale, sizeof scale, "%s/%s", t->name, t->col[a].name);
+        st = dg_h5_attach(h, m->path, d, scale);
+      }
+  }
+  return st;
 }
 
-int dg_record_h5_table_axes(struct dg_h5 *h, const struct dg_record *r, const char *group,
-                            const char *const *ints, const char *const *axes) {
-  return h5_table(h, r, group, ints, axes);
+int dg_record_h5(const char *path, const struct dg_record *r) {
+  if (r->failed) return dg_error_set(DG_EFAIL, "%s: out of memory for the results", r->command);
+  struct dg_h5 *h;
+  int st = dg_h5_open(&h, path, r->command, r->scene);
+  if (st) return st;
+  st = dg_h5_attr_string(h, "layout", "dustgas record");
+  if (!st) st = dg_h5_attr_int(h, "layout_version", DG_RECORD_LAYOUT);
+  for (int i = 0; i < r->nscalar && !st; i++) {
+    const struct dg_record_scalar *x = &r->scalar[i];
+    st = x->is_text ? dg_h5_attr_string(h, x->name, x->text) : dg_h5_attr_double(h, x->name, x->v);
+  }
+  for (int t = 0; t < r->ntable && !st; t++) st = h5_table(h, &r->table[t]);
+  for (int m = 0; m < r->nmatrix && !st; m++) st = h5_matrix(h, r, &r->matrix[m]);
+  int st2 = dg_h5_close(h, st == DG_OK);
+  return st ? st : st2;
 }
 
 /* ---- reading back ----------------------------------------------------------------------- */

@@ -48,9 +48,12 @@ struct dg_manifest {
   int batch;                  /* points per job ([sweep] batch, default 64) */
   char row[8];                /* none | first | last: a table row to add to the summary;
                                  all: every row, one collected row each */
+  char table[64];             /* [sweep] table: the engine's table whose rows `row` takes
+                                 ("": its first, the one the command prints) */
   int nkeys;
   int zip_leader;             /* the first key of [sweep] zip (its place in the product), or -1 */
   int row_line, zip_line;     /* lines of [sweep] row and zip (0: not given) */
+  int table_line;             /* line of [sweep] table (0: not given) */
   struct dg_sweep_key *keys;  /* every scene key, in manifest order */
   long npoints;               /* product of the value counts */
   unsigned long long hash;    /* of the engine, batch and every key's values */
@@ -80,6 +83,7 @@ struct dg_jobs {
   int nbase;
   char **base;                /* the keys with one value as written: "section.key = value" */
   char row[8];                /* none | first | last | all */
+  char table[64];             /* the table of each point file ("": the engine's first) */
   long n;                     /* points */
   int nbatch;
   int naxis;

@@ -110,6 +110,7 @@ int dg_sweep_expand(const struct dg_manifest *m, const char *dir) {
   dg_tsv_scalar_str(f, "name", m->name);
   dg_tsv_scalar_str(f, "engine", m->engine);
   dg_tsv_scalar_str(f, "row", m->row);
+  if (m->table[0]) dg_tsv_scalar_str(f, "table", m->table);
   for (int i = 0; i < m->nkeys; i++)
     if (m->keys[i].n == 1) fprintf(f, "# base.%s = %s\n", m->keys[i].key, m->keys[i].value[0]);
   fprintf(f, "# points = %ld\n# batches = %ld\n# batch_size = %d\n", m->npoints, nbatch,
@@ -185,6 +186,7 @@ int dg_jobs_read(struct dg_jobs *j, const char *dir) {
       sscanf(line, "# name = %127s", j->name);
       sscanf(line, "# engine = %15s", j->engine);
       sscanf(line, "# row = %7s", j->row);
+      sscanf(line, "# table = %63s", j->table);
       sscanf(line, "# manifest_hash = %16s", j->hash);
       if (!strncmp(line, "# manifest = ", 13)) { /* written from a path of < DG_PATH_MAX */
         size_t n = strnlen(line + 13, sizeof j->manifest - 1);
@@ -274,7 +276,8 @@ int dg_sweep_run_point(const struct dg_engine *e, const char *dir, const struct 
   dg_record_init(&rec, e->name, s);
   int rc = dg_scene_load(s, base, j->naxis, ov);
   if (!rc) rc = e->require(s);
-  if (!rc) rc = e->run(s, &rec, NULL);
+  struct dg_engine_io io = {NULL, NULL, j->table[0] != 0}; /* quiet; a table beyond the first */
+  if (!rc) rc = e->run(s, &rec, &io);
   char msg[512];
   snprintf(msg, sizeof msg, "%s", rc ? dg_error_message() : rec.note);
   /* temporary name and rename, without the fsync of dg_atomic_commit: a point file lost in
@@ -286,7 +289,7 @@ int dg_sweep_run_point(const struct dg_engine *e, const char *dir, const struct 
   if (!f) st = dg_error_set(DG_EFAIL, "%s: cannot write: %s", tmp, strerror(errno));
   else {
     /* an I/O error shows at the close; an incomplete record fails the point */
-    if (rec.nscalar && dg_record_write(f, &rec) && !rc)
+    if (rec.nscalar && dg_record_write(f, &rec, j->table[0] ? j->table : NULL) && !rc)
       rc = DG_EFAIL, snprintf(msg, sizeof msg, "%s", dg_error_message());
     if (msg[0]) fprintf(f, "# point_message = %s\n", msg);
     fprintf(f, "# point_status = %d\n# point_done = %s\n", rc, j->run_id[p]);

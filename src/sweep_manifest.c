@@ -222,7 +222,7 @@ void dg_manifest_free(struct dg_manifest *m) {
 
 struct loader {
   struct dg_manifest *m;
-  int seen[4], sweep_line;
+  int seen[5], sweep_line;
   char *zip; /* the value of [sweep] zip (resolved once every key is read), line seen[3] */
 };
 
@@ -230,12 +230,12 @@ static int sweep_key(struct loader *l, const char *name, char *value, int line) 
   struct dg_manifest *m = l->m;
   int *seen = l->seen;
   value = trim(value);
-  static const char *const names[] = {"engine", "batch", "row", "zip", NULL};
+  static const char *const names[] = {"engine", "batch", "row", "zip", "table", NULL};
   int i;
   for (i = 0; names[i] && strcmp(names[i], name); i++) {}
   if (!names[i])
     return dg_error_set(DG_EINPUT, "%s:%d: sweep.%s: unknown key (known: engine, batch, "
-                        "row, zip)", m->path, line, name);
+                        "row, zip, table)", m->path, line, name);
   if (seen[i])
     return dg_error_set(DG_EINPUT, "%s:%d: sweep.%s: given twice (first at line %d)", m->path,
                         line, name, seen[i]);
@@ -258,6 +258,12 @@ static int sweep_key(struct loader *l, const char *name, char *value, int line) 
                           "all", m->path, line, value);
     snprintf(m->row, sizeof m->row, "%s", value);
     m->row_line = line;
+  } else if (i == 4) {
+    if (!value[0] || strlen(value) >= sizeof m->table || strchr(value, ' '))
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.table: '%s' is not a table name", m->path,
+                          line, value);
+    snprintf(m->table, sizeof m->table, "%s", value);
+    m->table_line = line;
   } else if (!(l->zip = xstrdup(value))) {
     return dg_error_set(DG_EFAIL, "out of memory");
   }
@@ -390,6 +396,7 @@ int dg_manifest_load(struct dg_manifest *m, const char *path) {
   snprintf(b, sizeof b, "%d", m->batch);
   h = fnv(h, b);
   h = fnv(h, m->row);
+  if (m->table[0]) h = fnv(fnv(h, "table"), m->table); /* only then: other hashes stay */
   if (m->zip_leader >= 0) { /* only then: the hashes of manifests without zip stay */
     h = fnv(h, "zip");
     for (int i = 0; i < m->nkeys; i++)
@@ -475,7 +482,15 @@ int dg_manifest_validate(const struct dg_manifest *m) {
     if (!(ov[i] = malloc(OVERRIDE_MAX))) { st = dg_error_set(DG_EFAIL, "out of memory"); goto done; }
     if (m->keys[i].n > 1) swept[nsw++] = i;
   }
-  if (!strcmp(m->row, "all") && !dg_engine_find(m->engine)->row_all) {
+  const struct dg_engine *e = dg_engine_find(m->engine);
+  if (m->table[0] && !dg_engine_table(e, m->table)) {
+    st = dg_error_set(DG_EINPUT, "%s:%d: sweep.table: the %s engine has no table '%s' a sweep "
+                      "can collect (%s%s)", m->path, m->table_line, m->engine, m->table,
+                      e->tables[0] ? "its tables beyond the first: " : "only its first",
+                      e->tables);
+    goto done;
+  }
+  if (!strcmp(m->row, "all") && !e->row_all) {
     st = dg_error_set(DG_EINPUT, "%s:%d: sweep.row: all: the %s engine's table has columns "
                       "named as its scalars, which one collected table cannot hold both of "
                       "(row = none, first or last can)", m->path, m->row_line, m->engine);

@@ -42,9 +42,11 @@ static inline double record_scalar(const struct dg_record *r, const char *name) 
   return NAN;
 }
 
+/* A cell of the record's first table. */
 static inline double record_cell(const struct dg_record *r, long row, const char *name) {
-  for (int c = 0; c < r->ncol; c++)
-    if (!strcmp(r->col[c].name, name) && row < r->nrow) return r->cell[row * r->ncol + c];
+  const struct dg_record_table *t = r->ntable ? &r->table[0] : NULL;
+  for (int c = 0; t && c < t->ncol; c++)
+    if (!strcmp(t->col[c].name, name) && row < t->nrow) return t->cell[row * t->ncol + c];
   return NAN;
 }
 #endif

@@ -115,7 +115,7 @@ static void test_list_is_kmers(void) {
     wm = fmax(wm, fabs(record_cell(&a, r, "m_kg") / record_cell(&b, r, "m_kg") - 1));
   }
   double spread = !sa ? record_cell(&a, K - 1, "T_K") / record_cell(&a, 0, "T_K") - 1 : NAN;
-  CHECK(!sa && !sb && a.nrow == K && b.nrow == K && worst < 1e-9 && wm < 1e-14 &&
+  CHECK(!sa && !sb && a.table[0].nrow == K && b.table[0].nrow == K && worst < 1e-9 && wm < 1e-14 &&
             fabs(spread) > 1e-3,
         "size_list of diameters sigma_1 k^(1/3) = the k-mer mixture",
         "max |dT/T| %.2g, max |dm/m| %.2g, T_30/T_1 - 1 = %.3g (st %d %d %s)", worst, wm,
@@ -178,11 +178,11 @@ static void test_evolve_si(void) {
   st = load_scene(&s, dir, "ev", ONE_SIZE, "collisions.epsilon=1", "evolve.T0=600", te,
             "evolve.samples=11", NULL);
   int sa = st ? st : run_engine("evolve", &s, &a);
-  for (long r = 0; !sa && r < a.nrow; r++) {
+  for (long r = 0; !sa && r < a.table[0].nrow; r++) {
     double t = record_cell(&a, r, "t_s"), T = record_cell(&a, r, "T_1_K");
     worst = fmax(worst, fabs(T / (150 + 450 * exp(-t / tau)) - 1));
   }
-  CHECK(!sa && !sb && a.nrow == 11 && worst < 1e-8 && tau > 0 && isfinite(tau),
+  CHECK(!sa && !sb && a.table[0].nrow == 11 && worst < 1e-8 && tau > 0 && isfinite(tau),
         "evolve in SI: T_K(t_s) = T_g + (T0 - T_g) exp(-t/tau_s)",
         "max rel dev %.2g, tau = %.3g s (st %d %d %s)", worst, tau, sa, sb,
         sa || sb ? dg_error_message() : "");
@@ -233,7 +233,7 @@ static void test_user_grids(void) {
   struct dg_record a, b;
   int sa = st ? st : run_engine("steady", &s, &a);
   CHECK(!sa && !strcmp(record_text(&a, "size_convention"), "diameter") &&
-            !strcmp(record_text(&a, "sizes_given_as"), "mass") && a.nrow == 3 &&
+            !strcmp(record_text(&a, "sizes_given_as"), "mass") && a.table[0].nrow == 3 &&
             record_cell(&a, 2, "m_kg") == 1e-14,
         "mass_grid: steady says size_convention = diameter, sizes_given_as = mass",
         "'%s' '%s' (st %d)", record_text(&a, "size_convention"), record_text(&a, "sizes_given_as"), sa);

@@ -76,7 +76,7 @@ static void test_d16(void) {
   if (run_engine("steady", &s, &st)) { fail_setup("steady"); return; }
   if (dsmc(&s, &res)) { fail_setup("dsmc d16"); dg_record_free(&st); return; }
   double Tg = res.disk->bins.T_g_K, worst = 0, cool = 1;
-  int kw = 0, ok = res.K == 16 && st.nrow == 16, flagged = 0;
+  int kw = 0, ok = res.K == 16 && st.table[0].nrow == 16, flagged = 0;
   for (int j = 0; ok && j < res.K; j++) {
     const struct dg_dsmc_row *w = &res.row[j];
     double T = w->T.mean * Tg, err = w->T.err * Tg, Ts = record_cell(&st, j, "T_K");
@@ -209,10 +209,10 @@ static void test_dropped(void) {
   int st = run_engine("dsmc", &s, &r);
   CHECK(!st && record_scalar(&r, "bins_dropped") == 2 && record_scalar(&r, "bins_kept") == 14 &&
             !strcmp(text(&r, "dropped_bins"), "15-16") && strstr(r.note, "15-16") &&
-            r.nrow == 14 && record_cell(&r, 13, "k") == 14,
+            r.table[0].nrow == 14 && record_cell(&r, 13, "k") == 14,
         "dropped tail: bins 15-16 named in the output and the note (stderr)",
         "status %d, kept %g dropped %g '%s', %ld rows; note '%.80s'", st,
-        record_scalar(&r, "bins_kept"), record_scalar(&r, "bins_dropped"), text(&r, "dropped_bins"), r.nrow,
+        record_scalar(&r, "bins_kept"), record_scalar(&r, "bins_dropped"), text(&r, "dropped_bins"), r.table[0].nrow,
         r.note);
   dg_record_free(&r);
   /* patterns: N1 n_k/n_1 whole numbers, so that the DSMC's densities are the bins' own */
@@ -237,7 +237,7 @@ static void test_dropped(void) {
     snprintf(nm, sizeof nm, "%s_kept", c[t].name);
     struct dg_record sr;
     int ss = list_scene(&s, nm, nk, ks, kn, "1000") || run_engine("steady", &s, &sr);
-    int ok = !ss && !strcmp(res.disk->dropped_list, c[t].dropped) && sr.nrow == nk;
+    int ok = !ss && !strcmp(res.disk->dropped_list, c[t].dropped) && sr.table[0].nrow == nk;
     double worst = 0, N1 = atof(c[t].N1);
     for (int j = 0; ok && j < nk; j++) {
       int b = c[t].kept[j];

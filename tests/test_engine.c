@@ -40,13 +40,17 @@ static void test_record(void) {
   dg_record_num(&r, "none", v[2]);
   dg_record_text(&r, "word", "exact");
   dg_record_num(&r, "tiny_s", v[3]);
+  dg_record_table(&r, "first");
   dg_record_column(&r, "k", "%.17g", 0);
   dg_record_column(&r, "T_k_err", "%.3g", 3);
   dg_record_row(&r, (double[]){1, 0.123456});
   dg_record_row(&r, (double[]){2, NAN});
   dg_record_row(&r, (double[]){3, 1e-7});
+  dg_record_table(&r, "second"); /* not written: the writer takes the first */
+  dg_record_column(&r, "x", "%.17g", 0);
+  dg_record_row(&r, (double[]){9});
   FILE *f = tmpfile();
-  int st = dg_record_write(f, &r);
+  int st = dg_record_write(f, &r, NULL);
   char line[64][256], *lp[64];
   long n = read_lines(f, line);
   fclose(f);
@@ -134,8 +138,9 @@ static int scene_text(struct dg_scene *s, const char *text) {
 }
 
 /* engine.row_all says whether a sweep can collect every row: true only if no column of the
- * engine's table is named as one of its scalars. Each engine once on a small disk scene (the
- * record with the most columns: SI units, sticking per bin; estimate: one grain size). */
+ * engine's first table or of the tables a sweep can name (engine.tables, each of which the
+ * whole record has) is named as one of its scalars. Each engine once on a small disk scene
+ * (the record with the most columns: SI units, sticking per bin; estimate: one grain size). */
 static const char bins[] = "[mixture]\ndistribution = size_power\nsigma_min_m = 1e-8\n"
                            "sigma_max_m = 1e-6\nbins = 3\n[disk]\nT_g_K = 100\n"
                            "n_g_m3 = 1e14\n[collisions]\nepsilon = 0.5\n[evolve]\n"
@@ -150,14 +155,23 @@ static void test_row_all(void) {
     struct dg_record r;
     dg_record_init(&r, e->name, &s);
     if (!st) st = e->require(&s);
-    if (!st) st = e->run(&s, &r, NULL);
-    int clash = 0;
-    for (int c = 0; c < r.ncol; c++)
-      for (int k = 0; k < r.nscalar; k++) clash |= !strcmp(r.col[c].name, r.scalar[k].name);
+    struct dg_engine_io whole = {NULL, NULL, 1};
+    if (!st) st = e->run(&s, &r, &whole);
+    int clash = 0, listed = 0, ncol = r.ntable ? r.table[0].ncol : 0;
+    for (int t = 0; t < r.ntable; t++) {
+      const struct dg_record_table *x = &r.table[t];
+      if (t && !dg_engine_table(e, x->name)) continue;
+      listed += t > 0;
+      for (int c = 0; c < x->ncol; c++)
+        for (int k = 0; k < r.nscalar; k++) clash |= !strcmp(x->col[c].name, r.scalar[k].name);
+    }
+    int want = 0; /* the words of e->tables */
+    for (const char *p = e->tables; *p; p++) want += p[0] != ' ' && (p == e->tables || p[-1] == ' ');
     char label[96];
     snprintf(label, sizeof label, "%s: row_all = %d matches its record", e->name, e->row_all);
-    CHECK(!st && r.ncol > 0 && clash == !e->row_all, label, "run %d (%s), %d columns, clash %d",
-          st, st ? dg_error_message() : "ok", r.ncol, clash);
+    CHECK(!st && ncol > 0 && clash == !e->row_all && listed == want, label,
+          "run %d (%s), %d columns, clash %d, %d of the %d tables listed", st,
+          st ? dg_error_message() : "ok", ncol, clash, listed, want);
     dg_record_free(&r);
   }
 }
@@ -181,8 +195,7 @@ static const char *line_of(const char *path, const char *prefix, char *buf, size
 static void test_commands(void) {
   for (const struct dg_engine *e = dg_engines; e->name; e++) {
     const struct dg_command *c = e->command;
-    int hooks = e->summary && c && c->help && c->options && c->prefix && c->out_prefix &&
-                (!c->out_size || c->release);
+    int hooks = e->summary && c && c->help && c->options && c->prefix && c->out_prefix;
     int has_o = 0; /* the command takes -o FILE */
     for (int k = 0; hooks && c->options[k]; k++) has_o |= !strncmp(c->options[k], "-o ", 3);
     char scene[] = "/tmp/dg_test_engine_XXXXXX", out[] = "/tmp/dg_test_engine_XXXXXX";
@@ -212,10 +225,11 @@ static void test_commands(void) {
     if (!rs) rs = e->require(&s);
     if (!rs) rs = e->run(&s, &r, NULL);
     char want[1024] = "", got[1024], cmd[96], line[128];
-    for (int k = 0; !rs && k < r.ncol; k++)
-      snprintf(want + strlen(want), sizeof want - strlen(want), "%s%s", k ? "\t" : "", r.col[k].name);
+    const struct dg_record_table *t = dg_record_find(&r, NULL);
+    for (int k = 0; !rs && t && k < t->ncol; k++)
+      snprintf(want + strlen(want), sizeof want - strlen(want), "%s%s", k ? "\t" : "", t->col[k].name);
     snprintf(cmd, sizeof cmd, "# command = %s", e->name);
-    line_of(stdout_path, r.ncol ? r.col[0].name : "?", got, sizeof got);
+    line_of(stdout_path, t && t->ncol ? t->col[0].name : "?", got, sizeof got);
     line_of(stdout_path, "# command", line, sizeof line);
     FILE *f = fopen(h5, "rb");
     char sig[8] = "";

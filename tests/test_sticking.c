@@ -62,15 +62,17 @@ static double scalar(const struct dg_record *r, const char *name) {
   return -INFINITY; /* missing: fails every comparison below */
 }
 
+/* Column `name` of the record's first table, and a cell of it. */
 static int column(const struct dg_record *r, const char *name) {
-  for (int c = 0; c < r->ncol; c++)
-    if (!strcmp(r->col[c].name, name)) return c;
+  for (int c = 0; r->ntable && c < r->table[0].ncol; c++)
+    if (!strcmp(r->table[0].col[c].name, name)) return c;
   return -1;
 }
 
 static double cell(const struct dg_record *r, long row, const char *name) {
   int c = column(r, name);
-  return c < 0 || row >= r->nrow ? -INFINITY : r->cell[(size_t)row * r->ncol + c];
+  const struct dg_record_table *t = &r->table[0];
+  return c < 0 || row >= t->nrow ? -INFINITY : t->cell[(size_t)row * t->ncol + c];
 }
 
 /* (a) Collisions between Maxwellians at (m_k, T_k) and (m_i, T_i): velocities Gaussian with
@@ -225,7 +227,7 @@ static void test_one_bin(void) {
   struct dg_record es, st;
   int a = run_engine("estimate", s, &es), b = run_engine("steady", s, &st);
   double fe = scalar(&es, "f_stick"), fs = cell(&st, 0, "f_stick_self");
-  CHECK(!a && !b && st.nrow == 1 && fe > 0.05 && fe < 0.95 && fabs(fs - fe) <= 1e-12 * fe,
+  CHECK(!a && !b && st.table[0].nrow == 1 && fe > 0.05 && fe < 0.95 && fabs(fs - fe) <= 1e-12 * fe,
         "one bin: steady's f_stick_self = estimate's f_stick", "%.17g / %.17g (T_1 %.17g K / "
         "%.17g K)", fs, fe, cell(&st, 0, "T_K"), scalar(&es, "T1_K"));
   CHECK(cell(&st, 0, "W_ad_self_J") == scalar(&es, "W_ad_J") &&
@@ -317,7 +319,7 @@ static void test_h5(void) {
     char units[64], name[128];
     ok = !h5_read(f, mats[j][0], v, K * K, dim, &rank, units, sizeof units) && rank == 2 &&
          dim[0] == K && dim[1] == K && !strcmp(units, mats[j][2]);
-    for (long r = 0; ok && r < pr.nrow; r++) {
+    for (long r = 0; ok && r < pr.table[0].nrow; r++) {
       int k = (int)cell(&pr, r, "k") - 1, i = (int)cell(&pr, r, "i") - 1;
       ok = v[k * K + i] == cell(&pr, r, mats[j][1]) && v[i * K + k] == v[k * K + i];
     }
@@ -335,7 +337,7 @@ static void test_h5(void) {
     char units[64], name[128];
     ok = !h5_read(f, vecs[j][0], v, K, dim, &rank, units, sizeof units) && rank == 1 &&
          dim[0] == K && !strcmp(units, vecs[j][2]);
-    for (long r = 0; ok && r < pr.nrow; r++) {
+    for (long r = 0; ok && r < pr.table[0].nrow; r++) {
       int k = (int)cell(&pr, r, "k") - 1, i = (int)cell(&pr, r, "i") - 1;
       if (vecs[j][1]) ok = v[k] == cell(&pr, r, "sigma_k_m") && v[i] == cell(&pr, r, "sigma_i_m");
       else ok = fabs(v[k] / grain_mass(cell(&pr, r, "sigma_k_m")) - 1) < 1e-13;
@@ -586,16 +588,16 @@ static void test_pairs_rules(void) {
   struct dg_record pr, br, sr;
   int a = run_engine("steady", scene(SIX, 1, ov), &pr);
   int b = run_engine("steady", scene(SIX, 0, NULL), &br);
-  int ok = !a && !b && pr.ncol == 10 && br.ncol == 10;
+  int ok = !a && !b && pr.table[0].ncol == 10 && br.table[0].ncol == 10;
   for (int c = 0; ok && c < 10; c++)
-    ok = !strcmp(pr.col[c].name, pcols[c]) && !strcmp(br.col[c].name, bcols[c]);
+    ok = !strcmp(pr.table[0].col[c].name, pcols[c]) && !strcmp(br.table[0].col[c].name, bcols[c]);
   CHECK(ok, "output.pairs = 1: columns k i sigma_k_m sigma_i_m T_k_K T_i_K W_ad_J T_eff_K "
         "f_stick bounce; 0: the bin table with W_ad_self_J f_stick_self bounce_self",
-        "%d and %d columns", pr.ncol, br.ncol);
+        "%d and %d columns", pr.table[0].ncol, br.table[0].ncol);
   if (!ok) return;
   /* one row per pair k <= i, in order; each pair's values from its bins' rows */
   long r = 0;
-  ok = pr.nrow == 21 && br.nrow == 6;
+  ok = pr.table[0].nrow == 21 && br.table[0].nrow == 6;
   for (int k = 1; ok && k <= 6; k++)
     for (int i = k; ok && i <= 6; i++, r++) {
       double sk = cell(&br, k - 1, "sigma_m"), si = cell(&br, i - 1, "sigma_m");
@@ -616,12 +618,12 @@ static void test_pairs_rules(void) {
     }
   CHECK(ok, "output.pairs = 1: K(K+1)/2 = 21 rows k <= i in order, each its bins' W_ad, T_eff, "
         "f_stick, bounce; (k, k) rows are the bin table's self columns", "%ld rows, stopped "
-        "at row %ld", pr.nrow, r);
+        "at row %ld", pr.table[0].nrow, r);
   int mixed = 0;
-  for (long j = 0; j < pr.nrow; j++) mixed += cell(&pr, j, "bounce") == 1;
+  for (long j = 0; j < pr.table[0].nrow; j++) mixed += cell(&pr, j, "bounce") == 1;
   static const char *const sc[] = {"bounce_pair_fraction", "bounce_collision_fraction",
                                    "f_stick_collisions", "sigma_stick_self_m"};
-  ok = mixed > 0 && mixed < pr.nrow && scalar(&pr, sc[0]) == mixed / 21.0;
+  ok = mixed > 0 && mixed < pr.table[0].nrow && scalar(&pr, sc[0]) == mixed / 21.0;
   for (int j = 0; j < 4; j++) ok &= scalar(&pr, sc[j]) == scalar(&br, sc[j]);
   CHECK(ok, "the scalars do not depend on output.pairs; bounce_pair_fraction = bouncing rows / "
         "21", "%d of 21 bounce, %g", mixed, scalar(&pr, sc[0]));
@@ -635,12 +637,12 @@ static void test_pairs_rules(void) {
   /* output.species: the pairs of selected bins only; the scalars still over all bins */
   a = run_engine("steady", scene(SIX, 2, ov), &sr);
   static const int want[][2] = {{2, 2}, {2, 4}, {2, 5}, {4, 4}, {4, 5}, {5, 5}};
-  ok = !a && sr.nrow == 6;
+  ok = !a && sr.table[0].nrow == 6;
   for (int j = 0; ok && j < 6; j++)
     ok = cell(&sr, j, "k") == want[j][0] && cell(&sr, j, "i") == want[j][1];
   for (int j = 0; ok && j < 4; j++) ok = scalar(&sr, sc[j]) == scalar(&br, sc[j]);
   CHECK(ok, "output.species = 2,4-5: pair rows (2,2) (2,4) (2,5) (4,4) (4,5) (5,5), scalars "
-        "over every bin", "%ld rows", sr.nrow);
+        "over every bin", "%ld rows", sr.table[0].nrow);
   dg_record_free(&sr);
   dg_record_free(&br);
   /* refused: a reduced-unit scene, output.full = 0; both name output.pairs, exit status 2 */
