@@ -4,7 +4,7 @@
 usage: scripts/coupling.py FILE.h5 M_MIN_KG M_MAX_KG N_M [IR J I]
 
 FILE.h5 is `dustgas steady SCENE -o FILE.h5` of a scene with disk.radii_AU (layout
-"dustgas steady profile", docs/coupling.md). The coagulation code's grid is N_M masses
+"dustgas record" version 2 with the table profile/, docs/coupling.md, docs/outputs.md). The coagulation code's grid is N_M masses
 logarithmically spaced from M_MIN_KG to M_MAX_KG (numpy.logspace, as DustPy builds its mass
 grid), which must lie inside the file's bins. Prints the shapes, the axes with their units and
 p_stick[IR, J, I] (default 0 0 0): the (N_r, N_m, N_m) array DustPy takes as dust.p.stick.
@@ -24,14 +24,15 @@ def scale(ds, dim, name):
 def load(path):
     """r [AU], bin masses [kg], f_stick[r, k, i] and v_stick[k, i] [m/s] of a profile file."""
     f = h5py.File(path, "r")
-    if f.attrs.get("layout") != "dustgas steady profile" or f.attrs.get("layout_version") != 1:
-        sys.exit(f"{path}: not a dustgas radial profile of layout version 1 "
+    if (f.attrs.get("layout") != "dustgas record" or f.attrs.get("layout_version") != 2
+            or f.attrs.get("command") != "steady" or "profile" not in f):
+        sys.exit(f"{path}: not a dustgas radial profile of layout version 2 "
                  "(steady with disk.radii_AU -o FILE.h5)")
     P, V = f["sticking/f_stick"], f["sticking/v_stick_m_s"]
-    r, m = scale(P, 0, "r_AU"), scale(P, 1, "mass of bin k [kg]")
+    r, m = scale(P, 0, "r_AU"), scale(P, 1, "m_kg")
     units = {"f_stick": P.attrs["units"], "v_stick_m_s": V.attrs["units"],
              "r_AU": P.dims[0]["r_AU"].attrs["units"],
-             "m_kg": P.dims[1]["mass of bin k [kg]"].attrs["units"]}
+             "m_kg": P.dims[1]["m_kg"].attrs["units"]}
     return r, m, P[:], V[:], units
 
 

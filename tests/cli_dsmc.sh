@@ -38,10 +38,15 @@ awk -v b="$bpp" 'BEGIN { exit !(b > 0 && b <= 24) }' && pass "dsmc bytes per gra
   || fail "dsmc bytes per grain" "$bpp"
 
 if command -v h5dump > /dev/null; then
+  # the time series: temperature/{t_sample,T_k...}, a row per sample, t_sample the scale of
+  # every T_k (dustgas record layout, docs/outputs.md)
+  ns=$(sed -n 's/^# samples = //p' "$dir/a.tsv")
   if h5dump -A "$dir/a.h5" 2>/dev/null | grep -q '"seed"' &&
-     h5dump -H "$dir/a.h5" 2>/dev/null | grep -q 'observables' &&
-     h5dump -d /observables/temperature/value "$dir/a.h5" > /dev/null 2>&1; then
-    pass "dsmc HDF5: observables/temperature and seed attribute"
+     h5dump -a layout_version "$dir/a.h5" 2>/dev/null | grep -q '(0): 2' &&
+     h5dump -H -d /temperature/T_1 "$dir/a.h5" 2>/dev/null | grep -q "SIMPLE { ( $ns )" &&
+     h5dump -A -d /temperature/T_1 "$dir/a.h5" 2>/dev/null | grep -q 'DIMENSION_LIST' &&
+     h5dump -H -d /temperature/t_sample "$dir/a.h5" 2>/dev/null | grep -q "SIMPLE { ( $ns )"; then
+    pass "dsmc HDF5: temperature/{t_sample,T_k} of $ns samples, t_sample their scale, seed attribute"
   else fail "dsmc HDF5" "$(h5dump -H "$dir/a.h5" 2>&1 | head -20)"; fi
   # the steady-state table of stdout, column by column, in steady/<column>
   tsv=$(awk -F'\t' '/^#/ { next } $1 == "k" { for (i = 1; i <= NF; i++) c[$i] = i; next }

@@ -129,9 +129,14 @@ printf '%s\n' "$out" | grep -q '^# B = ' && printf '%s\n' "$out" | grep -q '^k	n
   pass "steady prints scalars and a 12-row table" || fail "steady output" "rc=$rc"
 "$bin" evolve "$good" evolve.samples=5 evolve.t_end=10 -o "$dir/ev.h5" > "$dir/ev.tsv"; rc=$?
 if [ $rc -eq 0 ] && command -v h5dump >/dev/null; then
-  dims=$(h5dump -H -d /observables/temperature/value "$dir/ev.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9, ]* )' )
+  # temperature/T_12 holds stdout's last column, bit for bit (both printed with %.17g)
+  h5dump -m %.17g -y -w 0 -d /temperature/T_12 -o "$dir/t12.raw" "$dir/ev.h5" > /dev/null 2>&1
+  h5=$(tr ', ' '\n\n' < "$dir/t12.raw" | sed '/^$/d' | awk '{ printf "%.17g\n", $1 }')
+  tsv=$(awk -F'\t' '/^#/ || $1 == "t" { next } { printf "%.17g\n", $NF }' "$dir/ev.tsv")
   ver=$(h5dump -a /version "$dir/ev.h5" | grep -c 'dustgas\|[0-9a-f]\{7\}')
-  printf '%s' "$dims" | grep -q '( 5, 12 )' && [ "$ver" -ge 1 ] && pass "evolve HDF5 value[5][12] with version" || fail "evolve HDF5" "$dims"
+  [ -n "$tsv" ] && [ "$h5" = "$tsv" ] && [ "$(printf '%s\n' "$tsv" | wc -l)" -eq 5 ] && [ "$ver" -ge 1 ] &&
+    pass "evolve HDF5: temperature/T_12 equals stdout's column, 5 samples, with version" ||
+    fail "evolve HDF5" "h5 [$h5] tsv [$tsv]"
 else fail "evolve HDF5" "rc=$rc"; fi
 # provenance: the preamble names the command-line overrides as given, tab-separated, and
 # "none" without any (steady, evolve and eps go through the same preamble)
@@ -142,7 +147,7 @@ o3=$("$bin" eps "$good" collisions.akappa=0.2 | sed -n 's/^# overrides = //p')
   [ "$o3" = collisions.akappa=0.2 ] && [ "$("$bin" steady "$good" | sed -n 's/^# overrides = //p')" = none ] &&
   pass "the TSV preamble records the overrides" || fail "overrides line" "'$o1' '$o2' '$o3'"
 # theory.closure = sonine: steady adds a2 and T_k_maxwell (the default closure's T_k, bit
-# for bit), evolve adds a2_k columns and the HDF5 observable a2
+# for bit), evolve adds a2_k columns (in HDF5 too)
 out=$("$bin" steady "$good" theory.closure=sonine); rc=$?
 m=$("$bin" steady "$good" | awk -F'\t' '/^[0-9]/ { print $3 }')
 s=$(printf '%s\n' "$out" | awk -F'\t' '/^[0-9]/ { print $6 }')
@@ -150,10 +155,10 @@ s=$(printf '%s\n' "$out" | awk -F'\t' '/^[0-9]/ { print $6 }')
   pass "steady sonine prints a2 and T_k_maxwell (= the Maxwellian T_k)" || fail "steady sonine" "rc=$rc"
 "$bin" evolve "$good" theory.closure=sonine evolve.samples=5 evolve.t_end=10 -o "$dir/es.h5" > "$dir/es.tsv"; rc=$?
 if [ $rc -eq 0 ] && command -v h5dump >/dev/null; then
-  dims=$(h5dump -H -d /observables/a2/value "$dir/es.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9, ]* )' )
-  tdims=$(h5dump -H -d /observables/temperature/value "$dir/es.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9, ]* )' )
-  printf '%s' "$dims$tdims" | grep -q '( 5, 12 ).*( 5, 12 )' && grep -q '	a2_12$' "$dir/es.tsv" &&
-    pass "evolve sonine: a2_k columns, HDF5 a2 and temperature value[5][12]" || fail "evolve sonine HDF5" "$dims $tdims"
+  dims=$(h5dump -H -d /temperature/a2_12 "$dir/es.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9, ]* )' | head -1)
+  tdims=$(h5dump -H -d /temperature/T_12 "$dir/es.h5" | grep -o 'DATASPACE  SIMPLE { ( [0-9, ]* )' | head -1)
+  printf '%s' "$dims$tdims" | grep -q '( 5 ).*( 5 )' && grep -q '	a2_12$' "$dir/es.tsv" &&
+    pass "evolve sonine: a2_k columns, HDF5 temperature/a2_12 and T_12 of 5 samples" || fail "evolve sonine HDF5" "$dims $tdims"
 else fail "evolve sonine" "rc=$rc"; fi
 "$bin" --version | grep -q '^dustgas ' && pass "--version" || fail "--version" ""
 "$bin" steady --help | grep -q 'epsilon' && pass "steady --help lists keys" || fail "steady --help" ""

@@ -328,7 +328,8 @@ static void test_h5(void) {
     CHECK(ok, name, "rank %d dims %llu x %llu units \"%s\"", rank, (unsigned long long)dim[0],
           (unsigned long long)dim[1], units);
   }
-  static const char *const vecs[][3] = {{"/sticking/sigma_m", "sigma_k_m", "m"},
+  static const char *const vecs[][3] = {{"/sticking/sigma_m", "sigma_k_m",
+                                         "m (a grain's diameter; radius = sigma/2)"},
                                         {"/sticking/m_kg", NULL, "kg"}};
   for (int j = 0; j < 2; j++) {
     double v[K];
@@ -425,8 +426,8 @@ static void test_h5_axes(void) {
           "%d datasets (want %d), %d scales (want %d), %d without (%d without units; first %s)",
           w.datasets, want, w.scales, want_scales, w.bare, w.no_units, w.first_bad);
     int ok = f >= 0 && !h5_string(f, "layout", text, sizeof text) &&
-             !strcmp(text, "dustgas steady") && !h5_string(f, "convention", text, sizeof text) &&
-             strstr(text, "diameter");
+             !strcmp(text, "dustgas record") && !h5_string(f, "command", text, sizeof text) &&
+             !strcmp(text, "steady");
     int version = 0;
     hid_t a = f >= 0 ? H5Aopen(f, "layout_version", H5P_DEFAULT) : -1;
     if (a >= 0) {
@@ -434,8 +435,8 @@ static void test_h5_axes(void) {
       ok &= H5Tget_class(t) == H5T_INTEGER && H5Aread(a, H5T_NATIVE_INT, &version) >= 0;
       H5Tclose(t), H5Aclose(a);
     }
-    CHECK(ok && version == 1, "-o: layout = \"dustgas steady\", layout_version = 1 (an int), "
-          "convention names the diameter", "version %d", version);
+    CHECK(ok && version == 2, "-o: layout = \"dustgas record\", layout_version = 2 (an int), "
+          "command = steady", "version %d", version);
     ok = pass ? h5_is_int(f, "/pairs/k") && h5_is_int(f, "/pairs/i") && h5_is_int(f, "/pairs/bounce")
               : h5_is_int(f, "/bins/k") && h5_is_int(f, "/bins/bounce_self");
     ok &= h5_is_int(f, "/sticking/k") && !h5_is_int(f, "/sticking/f_stick");
@@ -556,8 +557,9 @@ static void test_profile(void) {
         "%d entries equal before the first difference", entries);
   struct h5_walk w = {0};
   if (f >= 0) H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_NATIVE, walk, &w, H5O_INFO_BASIC);
-  ok = f >= 0 && !h5_string(f, "layout", text, sizeof text) && !strcmp(text, "dustgas steady profile");
-  CHECK(ok && !w.bare && w.scales == 8, "the profile: layout \"dustgas steady profile\"; every dataset "
+  ok = f >= 0 && !h5_string(f, "layout", text, sizeof text) && !strcmp(text, "dustgas record") &&
+       H5Lexists(f, "/profile/r_AU", H5P_DEFAULT) > 0;
+  CHECK(ok && !w.bare && w.scales == 8, "the profile: layout \"dustgas record\" with profile/; every dataset "
         "a scale (r_AU and the 7 bin axes) or with scales on every axis, and its units",
         "%d datasets, %d scales, %d without (first %s)", w.datasets, w.scales, w.bare, w.first_bad);
   if (f >= 0) H5Fclose(f);
