@@ -2,7 +2,7 @@
  * the sample grid, sample T_k and a2_k, checkpoint, and summarise: steady means over the
  * samples after dsmc.transient with error bars from the correlated series (stats.h), the
  * effective number of independent samples, reliability flags, and the theory's steady
- * state for the same species (Eq. Tsteady). The command (cmd_dsmc.c) parses, calls this and
+ * state for the same species (Eq. Tsteady). The engine (dsmc_engine.c) parses, calls this and
  * prints; the tests call it directly. */
 #ifndef DG_DSMC_RUN_H
 #define DG_DSMC_RUN_H

@@ -63,7 +63,8 @@ const struct dg_engine *dg_engine_find(const char *name);
 /* "estimate, steady, evolve, dsmc" (the names joined by `sep`), for messages and help. */
 const char *dg_engine_names(const char *sep);
 
-/* The runs (cmd_estimate.c, cmd_theory.c, cmd_dsmc.c), with their commands' hooks there. */
+/* The runs, each in an engine file next to the modules it drives, with its command there:
+ * astro_engine.c (estimate), theory_engine.c (steady, evolve), dsmc_engine.c (dsmc). */
 int dg_engine_estimate(const struct dg_scene *s, struct dg_record *r,
                        const struct dg_engine_io *io);
 int dg_engine_steady(const struct dg_scene *s, struct dg_record *r, const struct dg_engine_io *io);

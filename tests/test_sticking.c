@@ -1,5 +1,5 @@
 /* test_sticking.c: the sticking matrix (sticking.c) and the steady engine's sticking output
- * (cmd_theory.c; docs/sticking.md).
+ * (theory_engine.c; docs/sticking.md).
  * (a) T_eff = (m_i T_k + m_k T_i)/(m_k + m_i) against a Monte Carlo of collisions between
  *     Maxwellians (mass ratio 1e3, temperature ratio 10, both ways), and the pair collision
  *     rate against the sampled mean relative speed; the collision weighting of the summary

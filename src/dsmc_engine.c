@@ -1,4 +1,4 @@
-/* cmd_dsmc.c: the dsmc engine (dg_engine_dsmc) and its command's hooks (dg_command_dsmc, run by
+/* dsmc_engine.c: the dsmc engine (dg_engine_dsmc), its record schema and its command's hooks (dg_command_dsmc, run by
  * the driver of command.c). The run is the DSMC of the scene (dg_dsmc_run, dsmc_run.h); its
  * record is the summary: steady means of T_k and a2_k over the samples after dsmc.transient
  * with error bars from the correlated series, the effective number of independent samples

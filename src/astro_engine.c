@@ -1,4 +1,4 @@
-/* cmd_estimate.c: the estimate engine, the SI estimate for one disk point (astro.h), and its
+/* astro_engine.c: the estimate engine and its record schema, the SI estimate for one disk point (astro.h), and its
  * command's hooks (dg_command_estimate; the driver is command.c).
  *
  * The engine (dg_engine_estimate) fills a record: "# name = value" scalars (every input
