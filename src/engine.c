@@ -133,17 +133,17 @@ static int require_dsmc(const struct dg_scene *s) {
 const struct dg_engine dg_engines[] = {
     {"estimate", "SI estimate for a disk: T_1, W_ad, bounce/stick, critical size, tau",
      "disk material mixture collisions", require_estimate, dg_engine_estimate, 0, "",
-     &dg_command_estimate},
+     "pairs", &dg_command_estimate},
     {"steady", "steady states: the cubic (Eq. x), EqT1 and the full K-species system",
      "mixture collisions gas disk material output theory steady", require_steady,
-     dg_engine_steady, 1, "", &dg_command_steady},
+     dg_engine_steady, 1, "", "species bins pairs profile", &dg_command_steady},
     {"evolve", "integrate the temperature equations, Eq. sys, with GSL odeiv2",
      "mixture collisions gas disk material output theory evolve", require_evolve,
-     dg_engine_evolve, 1, "", &dg_command_evolve},
+     dg_engine_evolve, 1, "", "temperature", &dg_command_evolve},
     {"dsmc", "Direct Simulation Monte Carlo of the mixture and the gas thermostat",
      "mixture collisions gas disk material dsmc output", require_dsmc, dg_engine_dsmc, 1,
-     "temperature a2", &dg_command_dsmc},
-    {NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL},
+     "temperature a2", "steady", &dg_command_dsmc},
+    {NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL, NULL},
 };
 
 void dg_progress_say(const struct dg_progress *p, int kind, const char *fmt, ...) {
@@ -156,11 +156,15 @@ void dg_progress_say(const struct dg_progress *p, int kind, const char *fmt, ...
   p->report(p->user, kind, text);
 }
 
-int dg_engine_table(const struct dg_engine *e, const char *table) {
-  size_t n = strlen(table);
-  for (const char *p = e->tables; (p = strstr(p, table)); p += n)
-    if ((p == e->tables || p[-1] == ' ') && (p[n] == ' ' || !p[n])) return n > 0;
+int dg_word_in(const char *list, const char *word) {
+  size_t n = strlen(word);
+  for (const char *p = list; (p = strstr(p, word)); p += n)
+    if ((p == list || p[-1] == ' ') && (p[n] == ' ' || !p[n])) return n > 0;
   return 0;
+}
+
+int dg_engine_table(const struct dg_engine *e, const char *table) {
+  return dg_word_in(e->tables, table);
 }
 
 const struct dg_engine *dg_engine_find(const char *name) {

@@ -51,6 +51,8 @@ struct dg_engine {
                   checks it) */
   const char *tables; /* its tables beyond the first that a sweep can collect (sweep.table),
                          space-separated ("": none) */
+  const char *first;  /* the names its first table takes (by scene), space-separated: the
+                         first of a list in sweep.table may be one of them */
   const struct dg_command *command;
 };
 
@@ -58,6 +60,8 @@ struct dg_engine {
 extern const struct dg_engine dg_engines[];
 /* 1 if `table` is one of e->tables. */
 int dg_engine_table(const struct dg_engine *e, const char *table);
+/* 1 if `word` is one of the space-separated words of `list`. */
+int dg_word_in(const char *list, const char *word);
 /* The engine called `name`, or NULL. */
 const struct dg_engine *dg_engine_find(const char *name);
 /* "estimate, steady, evolve, dsmc" (the names joined by `sep`), for messages and help. */

@@ -29,6 +29,8 @@
 #define DG_SWEEP_KEY_MAX 96
 #define DG_SWEEP_KEYS_MAX 256            /* keys of a manifest (a scene has fewer) */
 #define DG_SWEEP_POINTS_MAX 1000000L     /* points of a manifest (and values of a range) */
+#define DG_SWEEP_TABLES 8                /* tables of [sweep] table (a record's at most) */
+#define DG_SWEEP_TABLE_NAME 64           /* a table's name, NUL included */
 
 struct dg_sweep_key {
   char key[DG_SWEEP_KEY_MAX]; /* "section.key" */
@@ -48,8 +50,11 @@ struct dg_manifest {
   int batch;                  /* points per job ([sweep] batch, default 64) */
   char row[8];                /* none | first | last: a table row to add to the summary;
                                  all: every row, one collected row each */
-  char table[64];             /* [sweep] table: the engine's table whose rows `row` takes
-                                 ("": its first, the one the command prints) */
+  char table[DG_SWEEP_TABLES * DG_SWEEP_TABLE_NAME];
+                              /* [sweep] table: the engine's tables each point file holds,
+                                 space-separated ("": its first, the one the command prints);
+                                 `row` takes rows of each, collected into a table each */
+  int ntable;                 /* names in table (0: none given) */
   int nkeys;
   int zip_leader;             /* the first key of [sweep] zip (its place in the product), or -1 */
   int row_line, zip_line;     /* lines of [sweep] row and zip (0: not given) */
@@ -83,7 +88,11 @@ struct dg_jobs {
   int nbase;
   char **base;                /* the keys with one value as written: "section.key = value" */
   char row[8];                /* none | first | last | all */
-  char table[64];             /* the table of each point file ("": the engine's first) */
+  char table[DG_SWEEP_TABLES * DG_SWEEP_TABLE_NAME];
+                              /* the tables of each point file, space-separated ("": the
+                                 engine's first) */
+  int ntable;                 /* names in table (0: none given) */
+  char tables[DG_SWEEP_TABLES][DG_SWEEP_TABLE_NAME]; /* table split: tables[0..ntable) */
   long n;                     /* points */
   int nbatch;
   int naxis;

@@ -89,10 +89,41 @@ static void ps_add_row(struct point_scalars *p, const char *prefix, const char *
   free(h0), free(r0);
 }
 
-/* A point file: the engine's record (dg_record_write), then the trailer of
- * dg_sweep_run_point. Its scalars and, with row = first or last, that row of the record's
- * table as first_<col> / last_<col>; the status from the trailer. -1 if it cannot be read. */
-static int ps_read(struct point_scalars *p, const char *path, const char *row) {
+/* A point file's lines line[0..end) hold the record: the first table, then each further
+ * table of the job table after its "# table = NAME" line (dg_sweep_run_point). Parse the
+ * record up to the second table's line into t, then (table > 0) put that table's header and
+ * rows in t in place of the first's. -1 if the lines are not such a record. */
+static int parse_tables(char **line, long end, const struct dg_jobs *j, int table,
+                        struct dg_record_text *t) {
+  long at[DG_SWEEP_TABLES + 1], i = 0;
+  char mark[DG_SWEEP_TABLE_NAME + 16];
+  at[0] = -1;
+  for (int n = 1; n < j->ntable; n++, i++) { /* the line of each further table, in order */
+    snprintf(mark, sizeof mark, "# table = %s", j->tables[n]);
+    for (; i < end && strcmp(line[i], mark); i++) {}
+    if (i == end) return -1;
+    at[n] = i;
+  }
+  int nt = j->ntable > 1 ? j->ntable : 1;
+  at[nt] = end;
+  if (dg_record_parse(line, nt > 1 ? at[1] : end, t) != DG_OK) return -1;
+  if (!table) return 0;
+  long a = at[table] + 1, b = at[table + 1];
+  for (long r = a; r < b; r++)
+    if (line[r][0] == '#') return dg_record_text_free(t), -1;
+  t->header = a < b ? line[a] : NULL;
+  t->row = line + a + 1, t->nrow = b - a - 1 > 0 ? b - a - 1 : 0;
+  t->first = t->nrow ? t->row[0] : NULL, t->last = t->nrow ? t->row[t->nrow - 1] : NULL;
+  return 0;
+}
+
+/* A point file: the engine's record (dg_record_write, and the further tables of the job
+ * table), then the trailer of dg_sweep_run_point. Its scalars and, with row = first or last,
+ * that row of the record's table number `table` of the job table as first_<col> /
+ * last_<col>; the status from the trailer. -1 if it cannot be read. */
+static int ps_read(struct point_scalars *p, const char *path, const struct dg_jobs *j,
+                   int table) {
+  const char *row = j->row[0] ? j->row : "none";
   memset(p, 0, sizeof *p);
   FILE *f = fopen(path, "r");
   if (!f) return -1;
@@ -120,7 +151,7 @@ static int ps_read(struct point_scalars *p, const char *path, const char *row) {
   else st = -1;
   if (!st && end > 0 && !strncmp(line[end - 1], "# point_message = ", 18)) end--;
   struct dg_record_text t;
-  if (!st && dg_record_parse(line, end, &t) == DG_OK) {
+  if (!st && (end == 0 ? dg_record_parse(line, 0, &t) : parse_tables(line, end, j, table, &t)) == 0) {
     for (int i = 0; i < t.nscalar && !st; i++) st = ps_add(p, t.name[i], t.value[i]);
     if (!st && t.first && !strcmp(row, "first")) ps_add_row(p, "first_", t.header, t.first);
     if (!st && t.last && !strcmp(row, "last")) ps_add_row(p, "last_", t.header, t.last);
@@ -202,17 +233,19 @@ static void write_header(FILE *f, const struct dg_jobs *j, long failed) {
   fprintf(f, "# points = %ld\n# failed_points = %ld\n", j->n, failed);
 }
 
-int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
-  struct dg_jobs j;
-  int st = dg_jobs_read(&j, dir);
-  if (st) return st;
+/* The collected table of table number `table` of the job table j of dir (0: the first, or
+ * the engine's first without [sweep] table) at tsv and h5 (NULL: none). */
+static int collect_table(const char *dir, const struct dg_jobs *jobs, int table,
+                         const char *tsv, const char *h5) {
+  const struct dg_jobs j = *jobs; /* a shallow copy, read only */
+  int st = DG_OK;
   struct point_scalars *ps = calloc((size_t)(j.n ? j.n : 1), sizeof *ps);
-  if (!ps) { dg_jobs_free(&j); return dg_error_set(DG_EFAIL, "out of memory"); }
+  if (!ps) return dg_error_set(DG_EFAIL, "out of memory");
   long missing = 0, failed = 0, ref = -1;
   char path[DG_PATH_MAX + 64], first_missing[17] = "";
   for (long p = 0; p < j.n; p++) {
     dg_sweep_point_path(path, sizeof path, dir, j.run_id[p]);
-    if (!dg_sweep_point_done(path, j.run_id[p]) || ps_read(&ps[p], path, j.row[0] ? j.row : "none")) {
+    if (!dg_sweep_point_done(path, j.run_id[p]) || ps_read(&ps[p], path, &j, table)) {
       if (!missing++) snprintf(first_missing, sizeof first_missing, "%s", j.run_id[p]);
       continue;
     }
@@ -306,6 +339,28 @@ free_table:
 done:
   for (long p = 0; p < j.n; p++) ps_free(&ps[p]);
   free(ps);
+  return st;
+}
+
+/* path with its suffix `ext` (".tsv") replaced by ".<table><ext>" (no such suffix: added) */
+static void table_path(char *buf, size_t n, const char *path, const char *table, const char *ext) {
+  size_t len = strlen(path), e = strlen(ext);
+  if (len >= e && !strcmp(path + len - e, ext)) len -= e;
+  snprintf(buf, n, "%.*s.%s%s", (int)len, path, table, ext);
+}
+
+int dg_sweep_collect(const char *dir, const char *tsv, const char *h5) {
+  struct dg_jobs j;
+  int st = dg_jobs_read(&j, dir);
+  if (st) return st;
+  /* the first table at tsv and h5, each further one at <tsv>.<table>.tsv and .h5 */
+  char t2[DG_PATH_MAX + DG_SWEEP_TABLE_NAME + 8], h2[DG_PATH_MAX + DG_SWEEP_TABLE_NAME + 8];
+  st = collect_table(dir, &j, 0, tsv, h5);
+  for (int t = 1; t < j.ntable && !st; t++) {
+    table_path(t2, sizeof t2, tsv, j.tables[t], ".tsv");
+    if (h5) table_path(h2, sizeof h2, h5, j.tables[t], ".h5");
+    st = collect_table(dir, &j, t, t2, h5 ? h2 : NULL);
+  }
   dg_jobs_free(&j);
   return st;
 }

@@ -186,7 +186,11 @@ int dg_jobs_read(struct dg_jobs *j, const char *dir) {
       sscanf(line, "# name = %127s", j->name);
       sscanf(line, "# engine = %15s", j->engine);
       sscanf(line, "# row = %7s", j->row);
-      sscanf(line, "# table = %63s", j->table);
+      if (!strncmp(line, "# table = ", 10)) {
+        size_t n = strnlen(line + 10, sizeof j->table - 1);
+        memcpy(j->table, line + 10, n), j->table[n] = 0;
+        j->ntable = table_names(j->table, j->tables);
+      }
       sscanf(line, "# manifest_hash = %16s", j->hash);
       if (!strncmp(line, "# manifest = ", 13)) { /* written from a path of < DG_PATH_MAX */
         size_t n = strnlen(line + 13, sizeof j->manifest - 1);
@@ -256,6 +260,27 @@ int dg_sweep_point_done(const char *path, const char *run_id) {
 }
 
 /* ---- running a point -------------------------------------------------------------------- */
+/* The record as a point file holds it: dg_record_write with the first table of j->table
+ * (none given: the engine's first), then each further one after a line "# table = NAME", its
+ * header and rows as dg_record_write writes them (a table the record lacks: the line alone). */
+static int write_tables(FILE *f, const struct dg_record *rec, const struct dg_jobs *j) {
+  int st = dg_record_write(f, rec, j->ntable ? j->tables[0] : NULL);
+  for (int n = 1; n < j->ntable && !st; n++) {
+    fprintf(f, "# table = %s\n", j->tables[n]);
+    const struct dg_record_table *t = dg_record_find(rec, j->tables[n]);
+    for (int c = 0; t && c < t->ncol; c++)
+      fprintf(f, "%s%s", t->col[c].name, c == t->ncol - 1 ? "\n" : "\t");
+    for (long i = 0; t && i < t->nrow; i++)
+      for (int c = 0; c < t->ncol; c++) {
+        fprintf(f, t->col[c].format, t->cell[(size_t)i * t->ncol + c]);
+        fputc(c == t->ncol - 1 ? '\n' : '\t', f);
+      }
+  }
+  if (!st && (fflush(f) || ferror(f)))
+    st = dg_error_set(DG_EFAIL, "%s: cannot write the tables", rec->command);
+  return st;
+}
+
 int dg_sweep_run_point(const struct dg_engine *e, const char *dir, const struct dg_jobs *j,
                        long p) {
   char base[DG_PATH_MAX + 16], final[DG_PATH_MAX + 64];
@@ -289,7 +314,7 @@ int dg_sweep_run_point(const struct dg_engine *e, const char *dir, const struct 
   if (!f) st = dg_error_set(DG_EFAIL, "%s: cannot write: %s", tmp, strerror(errno));
   else {
     /* an I/O error shows at the close; an incomplete record fails the point */
-    if (rec.nscalar && dg_record_write(f, &rec, j->table[0] ? j->table : NULL) && !rc)
+    if (rec.nscalar && write_tables(f, &rec, j) && !rc)
       rc = DG_EFAIL, snprintf(msg, sizeof msg, "%s", dg_error_message());
     if (msg[0]) fprintf(f, "# point_message = %s\n", msg);
     fprintf(f, "# point_status = %d\n# point_done = %s\n", rc, j->run_id[p]);

@@ -226,6 +226,33 @@ struct loader {
   char *zip; /* the value of [sweep] zip (resolved once every key is read), line seen[3] */
 };
 
+/* [sweep] table = NAME[, NAME...]: names without blanks, each once, at most
+ * DG_SWEEP_TABLES; kept space-separated in m->table. */
+static int table_list(struct dg_manifest *m, char *value, int line) {
+  m->table_line = line;
+  char *save = NULL, *tok, name[DG_SWEEP_TABLES][DG_SWEEP_TABLE_NAME];
+  int commas = 0;
+  for (char *p = value; *p; p++) commas += *p == ',';
+  for (tok = strtok_r(value, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+    tok = trim(tok);
+    if (!tok[0] || strlen(tok) >= DG_SWEEP_TABLE_NAME || strpbrk(tok, " \t"))
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.table: '%s' is not a table name", m->path,
+                          line, tok);
+    for (int t = 0; t < m->ntable; t++)
+      if (!strcmp(name[t], tok))
+        return dg_error_set(DG_EINPUT, "%s:%d: sweep.table: %s named twice", m->path, line, tok);
+    if (m->ntable == DG_SWEEP_TABLES)
+      return dg_error_set(DG_EINPUT, "%s:%d: sweep.table: more than %d tables", m->path, line,
+                          DG_SWEEP_TABLES);
+    snprintf(name[m->ntable], sizeof name[0], "%s", tok);
+    size_t len = strlen(m->table);
+    snprintf(m->table + len, sizeof m->table - len, "%s%s", m->ntable++ ? " " : "", tok);
+  }
+  if (!m->ntable || commas + 1 != m->ntable)
+    return dg_error_set(DG_EINPUT, "%s:%d: sweep.table: an empty element", m->path, line);
+  return DG_OK;
+}
+
 static int sweep_key(struct loader *l, const char *name, char *value, int line) {
   struct dg_manifest *m = l->m;
   int *seen = l->seen;
@@ -259,11 +286,7 @@ static int sweep_key(struct loader *l, const char *name, char *value, int line) 
     snprintf(m->row, sizeof m->row, "%s", value);
     m->row_line = line;
   } else if (i == 4) {
-    if (!value[0] || strlen(value) >= sizeof m->table || strchr(value, ' '))
-      return dg_error_set(DG_EINPUT, "%s:%d: sweep.table: '%s' is not a table name", m->path,
-                          line, value);
-    snprintf(m->table, sizeof m->table, "%s", value);
-    m->table_line = line;
+    return table_list(m, value, line);
   } else if (!(l->zip = xstrdup(value))) {
     return dg_error_set(DG_EFAIL, "out of memory");
   }
@@ -483,13 +506,17 @@ int dg_manifest_validate(const struct dg_manifest *m) {
     if (m->keys[i].n > 1) swept[nsw++] = i;
   }
   const struct dg_engine *e = dg_engine_find(m->engine);
-  if (m->table[0] && !dg_engine_table(e, m->table)) {
-    st = dg_error_set(DG_EINPUT, "%s:%d: sweep.table: the %s engine has no table '%s' a sweep "
-                      "can collect (%s%s)", m->path, m->table_line, m->engine, m->table,
-                      e->tables[0] ? "its tables beyond the first: " : "only its first",
-                      e->tables);
-    goto done;
-  }
+  char name[DG_SWEEP_TABLES][DG_SWEEP_TABLE_NAME];
+  int nt = table_names(m->table, name);
+  for (int t = 0; t < nt && !st; t++)
+    /* a single name: a table beyond the first; in a list also the first (first in it) */
+    if (!dg_engine_table(e, name[t]) && !(nt > 1 && !t && dg_word_in(e->first, name[t])))
+      st = dg_error_set(DG_EINPUT, "%s:%d: sweep.table: the %s engine has no table '%s' a "
+                        "sweep can collect (%s%s%s%s)", m->path, m->table_line, m->engine,
+                        name[t], e->tables[0] ? "its tables beyond the first: " : "only its first",
+                        e->tables, nt > 1 && !t ? "; first in a list also its first: " : "",
+                        nt > 1 && !t ? e->first : "");
+  if (st) goto done;
   if (!strcmp(m->row, "all") && !e->row_all) {
     st = dg_error_set(DG_EINPUT, "%s:%d: sweep.row: all: the %s engine's table has columns "
                       "named as its scalars, which one collected table cannot hold both of "

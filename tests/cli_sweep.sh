@@ -335,17 +335,79 @@ pairs=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 
   { print $c["disk.T_g_K"] "/" $c["disk.n_g_m3"] "/" $c["disk.sigma_m"] }' "$dir/tables/zip.tsv" 2>/dev/null | tr '\n' ' ')
 [ "$rc" -eq 0 ] && [ "$pairs" = "10/1e10/1e-8 10/1e10/1e-7 100/1e12/1e-8 100/1e12/1e-7 1000/1e14/1e-8 1000/1e14/1e-7 " ] &&
   pass "zip: keys vary together, at the place of the first" || fail "zip" "rc=$rc points: $pairs"
-zipbad() { # zipbad WHAT LINE: the zip line replaced, check refuses with file:line: sweep.zip
-  sed "s/^zip = .*/$2/" "$dir/zip.ini" > "$dir/zipbad.ini"
-  "$bin" sweep check "$dir/zipbad.ini" > "$dir/zipbad.out" 2> "$dir/zipbad.err"; rc=$?
-  [ "$rc" -eq 2 ] && [ ! -s "$dir/zipbad.out" ] && grep -q "zipbad.ini:3: sweep.zip: .*$3" "$dir/zipbad.err" &&
-    pass "zip refused: $1" || fail "zip refused: $1" "rc=$rc $(cat "$dir/zipbad.err")"
+refused() { # refused MANIFEST KEY LINE WHAT NEWLINE MESSAGE: the [sweep] KEY line of
+  # MANIFEST.ini (at LINE) replaced by NEWLINE, check refuses with file:LINE: sweep.KEY: MESSAGE
+  sed "s/^$2 = .*/$5/" "$dir/$1.ini" > "$dir/${1}bad.ini"
+  "$bin" sweep check "$dir/${1}bad.ini" > "$dir/bad.out" 2> "$dir/bad.err"; rc=$?
+  [ "$rc" -eq 2 ] && [ ! -s "$dir/bad.out" ] && grep -q "${1}bad.ini:$3: sweep.$2: .*$6" "$dir/bad.err" &&
+    pass "$2 refused: $4" || fail "$2 refused: $4" "rc=$rc $(cat "$dir/bad.err")"
 }
+zipbad() { refused zip zip 3 "$@"; }
 zipbad "different value counts" "zip = disk.T_g_K, disk.sigma_m" "need the same number"
 zipbad "a key not in the manifest" "zip = disk.T_g_K, disk.r_AU" "'disk.r_AU' is not a key"
 zipbad "one key" "zip = disk.T_g_K" "two or more keys"
 zipbad "a key twice" "zip = disk.T_g_K, disk.T_g_K" "named twice"
 zipbad "an empty element" "zip = disk.T_g_K,, disk.n_g_m3" "empty element"
+
+# [sweep] table = a list: each point file holds every listed table (the first as without
+# the key, each further one after "# table = NAME"), and collection writes one table each:
+# the first at tables/<name>.tsv (.h5), the further at tables/<name>.<table>.tsv (.h5);
+# row = all applies to each. The first table holds what `dustgas dsmc` prints, the time
+# series the rows of its temperature table (a row per sample and point).
+cat > "$dir/multi.ini" <<'INI'
+[sweep]
+engine = dsmc
+row = all
+table = steady, temperature
+[mixture]
+distribution = power
+theta = 3
+kmax = 5
+[gas]
+T_g = 1
+gamma01 = 0.5
+[collisions]
+epsilon = 0.5, 0.9
+[dsmc]
+N1 = 2000
+t_end = 1
+transient = 0.5
+samples = 5
+threads = 1
+seed = 3
+INI
+run "$dir/multi.ini"; rc=$?
+"$bin" dsmc "$dir/work/multi/base.ini" collisions.epsilon=0.9 2>/dev/null | grep -v '^#' > "$dir/multi-cmd.tsv"
+t=$dir/tables/multi.tsv; tt=$dir/tables/multi.temperature.tsv
+ok=$(awk -F'\t' 'FNR == 1 { f++; h = 0 } /^#/ { next } !h { for (i = 1; i <= NF; i++) c[f, $i] = i; h = 1; next }
+  f == 1 && $c[1, "collisions.epsilon"] == 0.9 { a[++n] = $c[1, "k"] "|" $c[1, "T_k"] "|" $c[1, "err_flag"] }
+  f == 2 && $c[2, "collisions.epsilon"] == 0.9 { m++; if ($c[2, "T_1"] == "" || $c[2, "t_sample"] == "") bad++ }
+  f == 3 && $1 != "k" { b[++q] = $1 "|" $3 "|" $11 }
+  END { same = n == q && n > 0; for (i = 1; i <= n; i++) same = same && a[i] == b[i]; print same, m, bad + 0 }' \
+  "$t" "$tt" "$dir/multi-cmd.tsv" 2>/dev/null)
+pf=$(ls "$dir/work/multi/points/"*.tsv 2>/dev/null | head -n 1)
+if [ "$rc" -eq 0 ] && [ "$ok" = "1 5 0" ] && [ -s "$dir/tables/multi.temperature.h5" ] &&
+   [ "$(grep -c '^# table = ' "$pf")" = 1 ] && [ "$(tail -n 1 "$pf" | cut -c1-15)" = "# point_done = " ]; then
+  pass "table = steady, temperature: a point file holds both, one collected table each (row = all)"
+else fail "table = a list" "rc=$rc ok='$ok' $(ls "$dir/tables") $(cat "$dir/run.err")"; fi
+# a truncated point file (its further table cut) lacks its trailer: redone, same tables
+# but for the wall times (columns *_s, *_per_s)
+nowall() { awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) keep[i] = $i !~ /_s$/; h = 1 }
+  { l = ""; for (i = 1; i <= NF; i++) if (keep[i]) l = l "\t" $i; print l }' "$1"; }
+nowall "$tt" > "$dir/multi-ref.tsv"; touch "$dir/multi-mark"; sleep 1
+head -n 50 "$pf" > "$dir/half" && cat "$dir/half" > "$pf"
+run "$dir/multi.ini"; rc=$?
+nowall "$tt" > "$dir/multi-new.tsv"
+[ "$rc" -eq 0 ] && cmp -s "$dir/multi-new.tsv" "$dir/multi-ref.tsv" &&
+  [ "$(find "$dir/work/multi/points" -name '*.tsv' -newer "$dir/multi-mark")" = "$pf" ] &&
+  pass "table = a list: a truncated point file is redone (only it), same tables" ||
+  fail "table = a list: resume" "rc=$rc $(diff "$dir/multi-new.tsv" "$dir/multi-ref.tsv" | head -5)"
+tablebad() { refused multi table 4 "$@"; }
+tablebad "an unknown table in a list" "table = steady, temperature, pressure" "no table 'pressure'"
+tablebad "the first table as a further one" "table = temperature, steady" "no table 'steady'"
+tablebad "a name twice" "table = steady, temperature, temperature" "temperature named twice"
+tablebad "an empty element" "table = steady,, temperature" "empty element"
+tablebad "a single first table" "table = steady" "no table 'steady'"
 
 "$bin" sweep run "$dir/nowhere" 0 2>/dev/null; rc=$?
 [ "$rc" -eq 2 ] && pass "sweep run without a job table: exit 2" || fail "sweep run without a job table" "rc=$rc"

@@ -167,11 +167,15 @@ static void test_row_all(void) {
     }
     int want = 0; /* the words of e->tables */
     for (const char *p = e->tables; *p; p++) want += p[0] != ' ' && (p == e->tables || p[-1] == ' ');
-    char label[96];
+    char label[192];
     snprintf(label, sizeof label, "%s: row_all = %d matches its record", e->name, e->row_all);
     CHECK(!st && ncol > 0 && clash == !e->row_all && listed == want, label,
           "run %d (%s), %d columns, clash %d, %d of the %d tables listed", st,
           st ? dg_error_message() : "ok", ncol, clash, listed, want);
+    snprintf(label, sizeof label, "%s: its first table '%s' is in engine.first", e->name,
+             r.ntable ? r.table[0].name : "");
+    CHECK(r.ntable && dg_word_in(e->first, r.table[0].name), label, "engine.first = '%s'",
+          e->first);
     dg_record_free(&r);
   }
 }
