@@ -1,6 +1,8 @@
 /* test_engine.c: the engine table, the result record (written, then read back exactly), and
  * the scene's report of which key failed (what sweep validation blames a manifest line by).
  * Exact comparisons only: a record must read back as the very text it was written as. */
+#include <hdf5.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -192,6 +194,60 @@ static const char *line_of(const char *path, const char *prefix, char *buf, size
   return buf;
 }
 
+/* The dataset at `path` of file f as n doubles into v (ints converted), with a units
+ * attribute; its rank and dims. 0 on success. */
+static int h5_doubles(hid_t f, const char *path, double *v, size_t n, int *rank, hsize_t *dim) {
+  hid_t d = H5Lexists(f, path, H5P_DEFAULT) > 0 ? H5Dopen2(f, path, H5P_DEFAULT) : -1;
+  if (d < 0) return -1;
+  hid_t sp = H5Dget_space(d);
+  *rank = H5Sget_simple_extent_ndims(sp);
+  int bad = *rank < 1 || *rank > 3 || H5Sget_simple_extent_dims(sp, dim, NULL) < 0;
+  size_t m = 1;
+  for (int j = 0; !bad && j < *rank; j++) m *= dim[j];
+  bad |= m != n || H5Aexists(d, "units") <= 0;
+  if (!bad) bad = H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0;
+  H5Sclose(sp), H5Dclose(d);
+  return bad;
+}
+
+static int same(double a, double b) { return a == b || (isnan(a) && isnan(b)); }
+
+/* The HDF5 file of -o holds the whole record r: every column of every table at
+ * <table>/<column> (ints as their values) and every matrix at its path, value for value and
+ * each with its units; the layout attributes at the root. Returns the first path that does not
+ * match ("" if all do) in bad. */
+static void h5_holds(const char *path, const struct dg_record *r, char *bad, size_t nb) {
+  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  snprintf(bad, nb, "%s", f < 0 ? "(no file)" : H5Aexists(f, "layout_version") > 0 ? "" : "/layout_version");
+  for (int t = 0; f >= 0 && !bad[0] && t < r->ntable; t++) {
+    const struct dg_record_table *x = &r->table[t];
+    double *v = malloc((x->nrow ? x->nrow : 1) * sizeof *v);
+    for (int c = 0; v && !bad[0] && c < x->ncol; c++) {
+      char p[160];
+      int rank, ok;
+      hsize_t dim[3];
+      snprintf(p, sizeof p, "%s/%s", x->name, x->col[c].name);
+      ok = !h5_doubles(f, p, v, (size_t)x->nrow, &rank, dim) && rank == 1;
+      for (long i = 0; ok && i < x->nrow; i++) ok = same(v[i], x->cell[(size_t)i * x->ncol + c]);
+      if (!ok) snprintf(bad, nb, "%s", p);
+    }
+    free(v);
+  }
+  for (int m = 0; f >= 0 && !bad[0] && m < r->nmatrix; m++) {
+    const struct dg_record_matrix *x = &r->matrix[m];
+    size_t n = 1;
+    for (int j = 0; j < x->rank; j++) n *= (size_t)x->dim[j];
+    double *v = malloc((n ? n : 1) * sizeof *v);
+    int rank, ok;
+    hsize_t dim[3];
+    ok = v && !h5_doubles(f, x->path, v, n, &rank, dim) && rank == x->rank;
+    for (size_t i = 0; ok && i < n; i++) ok = same(v[i], x->v[i]);
+    if (!ok) snprintf(bad, nb, "%s", x->path);
+    free(v);
+  }
+  if (f >= 0) H5Fclose(f);
+}
+
 /* Every engine is wired to its subcommand: a summary for dustgas --help, a command with help,
  * options and message prefixes, and the driver (dg_command_run, what main calls for an
  * engine's name) runs it on a scene: exit 0, the record on stdout (its command, the table
@@ -227,8 +283,9 @@ static void test_commands(void) {
     int rs = dg_scene_load(&s, scene, 0, NULL);
     dg_record_init(&r, e->name, &s);
     if (!rs) rs = e->require(&s);
-    if (!rs) rs = e->run(&s, &r, NULL);
-    char want[1024] = "", got[1024], cmd[96], line[128];
+    struct dg_engine_io whole = {NULL, NULL, 1};
+    if (!rs) rs = e->run(&s, &r, &whole);
+    char want[1024] = "", got[1024], cmd[96], line[128], bad[160] = "";
     const struct dg_record_table *t = dg_record_find(&r, NULL);
     for (int k = 0; !rs && t && k < t->ncol; k++)
       snprintf(want + strlen(want), sizeof want - strlen(want), "%s%s", k ? "\t" : "", t->col[k].name);
@@ -239,7 +296,11 @@ static void test_commands(void) {
     char sig[8] = "";
     int is_h5 = f && fread(sig, 1, 8, f) == 8 && !memcmp(sig, "\211HDF\r\n\032\n", 8);
     if (f) fclose(f);
-    char label[96];
+    if (is_h5 && !rs) h5_holds(h5, &r, bad, sizeof bad);
+    char label[160];
+    snprintf(label, sizeof label, "%s -o: the file holds the whole record (%d tables, %d matrices), "
+             "value for value", e->name, r.ntable, r.nmatrix);
+    CHECK(has_o && is_h5 && !rs && !bad[0] && r.ntable > 0, label, "first mismatch: %s", bad);
     snprintf(label, sizeof label, "%s: wired to its subcommand (dg_command_run)", e->name);
     CHECK(hooks && st == 0 && !rs && !strcmp(line, cmd) && !strcmp(got, want) && is_h5 == has_o,
           label, "hooks %d, exit %d, '%s', header '%.60s' (want '%.60s'), -o %d: HDF5 %d", hooks,
