@@ -5,7 +5,8 @@
 # `make report`'s quick form (report/report.sh, QUICK=1) into a temporary folder: its
 # stability table has a row for every case of the report (the Sonine closure's too) and
 # every row passes (a case that should pass does; a known failing case is reported by the
-# program), and REPORT.md and its plots are written. DG_BIN is the binary under test; DG_QUICK=1 (sanitizer build) checks
+# program), and REPORT.md and its plots are written; the report's sweeps resume: a second
+# run reruns no point and writes the same tables, a removed point file is redone alone. DG_BIN is the binary under test; DG_QUICK=1 (sanitizer build) checks
 # the warnings only (the report's runs are the optimised build's).
 bin=${DG_BIN:-bin/dustgas}
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
@@ -32,7 +33,8 @@ if grep -q '^# warning_thermostat_step = 1' "$dir/w.tsv" && grep -q 'warning: th
 else fail "dsmc warning" "$(grep gamma_dt "$dir/w.tsv" "$dir/n.tsv")"; fi
 
 [ "${DG_QUICK:-0}" = 1 ] && exit 0
-if QUICK=1 DG_BIN="$bin" DG_REPORT="$dir/r" sh report/report.sh > "$dir/r.log" 2>&1; then
+report() { QUICK=1 DG_BIN="$bin" DG_REPORT="$dir/$1" DG_REPORT_WORK="$dir/work" sh report/report.sh > "$dir/$1.log" 2>&1; }
+if report r; then
   pass "report QUICK=1 runs ($(tail -1 "$dir/r.log"))"
 else fail "report QUICK=1" "$(tail -5 "$dir/r.log")"; exit 0; fi
 t=$dir/r/stability.tsv
@@ -58,3 +60,17 @@ for f in dsmc dsmc-eps0.5; do
   bad=$(awk -F'\t' 'NR > 1 && !($4 > 0 && $4 < 0.2 && $5 > 0 && $5 < 0.2 && $6 > 0 && $6 < 0.2) { printf "%s ", $1 }' "$dir/r/$f.tsv")
   [ -z "$bad" ] && pass "report's DSMC errors ($f.tsv) are relative errors below 0.2" || fail "report's DSMC error table $f.tsv" "N1 = $bad: $(cat "$dir/r/$f.tsv")"
 done
+
+# the resume rule: no point runs again, the tables are the same; a removed point runs alone
+points() { find "$dir/work" -path '*/points/*' -name '*.tsv' -newer "$dir/mark" | sort; }
+touch "$dir/mark"; sleep 1
+if report r2 && [ -z "$(points)" ] && diff -r -x REPORT.md -x '*.png' "$dir/r" "$dir/r2" > "$dir/diff"; then
+  pass "report QUICK=1 again: no point rerun, the same tables ($(tail -1 "$dir/r2.log"))"
+else fail "report QUICK=1 again" "rerun: $(points | wc -l) points; $(head -5 "$dir/diff")"; fi
+gone=$(ls "$dir"/work/quick/work/stability-eps/points/*.tsv | head -1)
+rm -f "$gone"; touch "$dir/mark"; sleep 1
+# the same tables but for the rerun point's wall time (the time_s column of stability.tsv)
+if report r3 && [ "$(points)" = "$gone" ] && diff -r -x REPORT.md -x '*.png' -x stability.tsv "$dir/r" "$dir/r3" > /dev/null &&
+   [ "$(cut -f1-4,6- "$dir/r/stability.tsv")" = "$(cut -f1-4,6- "$dir/r3/stability.tsv")" ]; then
+  pass "report QUICK=1 after a point file was removed: that point alone is run again"
+else fail "report QUICK=1 after removing $gone" "rerun: $(points | tr '\n' ' ')"; fi
