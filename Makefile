@@ -113,8 +113,8 @@ sweep: deps
 
 # The paper's figures (figures/figures.sh; SCALE=paper for N1 = 3e8; each run first names the
 # committed outputs that are stale, SCALE=check only that, exit 1 when a default-scale one is)
-# and the error/stability report (report/report.sh: the sweep manifests report/*.ini into
-# report/work; QUICK=1 for the reduced form): docs/figures.md, report/REPORT.md.
+# and the error/stability report (report/report.sh; QUICK=1 for the reduced form):
+# docs/figures.md, report/REPORT.md.
 SCALE ?= default
 .PHONY: figures report
 figures: deps
