@@ -123,6 +123,16 @@ static void whole_tables(struct dg_record *f, const struct dg_scene *s,
   if (dd) sticking_tables(f, res);
 }
 
+/* The summary's table "steady": n columns, the first (k) an int axis of the rows. */
+static void steady_table(struct dg_record *f, const char *const *col, const char *const *fmt,
+                         int n) {
+  dg_record_table(f, "steady");
+  for (int c = 0; c < n; c++) {
+    dg_record_column(f, col[c], fmt[c], 0);
+    if (c == 0) dg_record_column_is(f, NULL, DG_COLUMN_INT | DG_COLUMN_AXIS);
+  }
+}
+
 /* The summary into the record: scalars, then one row per selected species. Disk scenes:
  * times in s (names _s), temperatures in K (_K), the unit scales, the bins kept and dropped,
  * the sticking deviations, and the bins' SI columns. */
@@ -224,9 +234,7 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
     static const char *const fmt[] = {"%.17g", "%.9g", "%.9g", "%.9g", "%.17g",
                                        "%.9g",  "%.3g", "%.3g", "%.9g", "%.6g",
                                        "%.3g",  "%.9g", "%.4g", "%.17g", "%.6g"};
-    dg_record_table(f, "steady");
-    for (int c = 0; c < 15; c++) dg_record_column(f, col[c], fmt[c], 0);
-    if (!f->failed) f->table[0].col[0].flags = DG_COLUMN_INT | DG_COLUMN_AXIS; /* k */
+    steady_table(f, col, fmt, 15);
     double Tu = dd->bins.T_g_K;
     for (int j = 0; j < d->K; j++) {
       int k = res->bin[j];
@@ -246,9 +254,7 @@ static void fill_record(struct dg_record *f, const struct dg_scene *s,
                                      "T_k_theory", "T_k_rel_dev", "err_flag"};
   static const char *const fmt[] = {"%.17g", "%.17g", "%.9g", "%.3g", "%.3g", "%.9g",
                                      "%.6g",  "%.3g",  "%.9g", "%.4g", "%.17g"};
-  dg_record_table(f, "steady");
-  for (int c = 0; c < 11; c++) dg_record_column(f, col[c], fmt[c], 0);
-  if (!f->failed) f->table[0].col[0].flags = DG_COLUMN_INT | DG_COLUMN_AXIS; /* k */
+  steady_table(f, col, fmt, 11);
   for (int j = 0; j < d->K; j++) {
     if (!dg_scene_species_selected(s, j + 1)) continue;
     const struct dg_dsmc_row *w = &res->row[j];

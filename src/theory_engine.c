@@ -342,7 +342,7 @@ done:
 }
 
 /* The matrix at `path` of record r, or NULL. */
-static const struct dg_record_matrix *matrix_at(const struct dg_record *r, const char *path) {
+static struct dg_record_matrix *matrix_at(struct dg_record *r, const char *path) {
   for (int m = 0; m < r->nmatrix; m++)
     if (!strcmp(r->matrix[m].path, path)) return &r->matrix[m];
   return NULL;
@@ -361,7 +361,7 @@ static int stack_matrices(struct dg_record *rec, const struct dg_record *one, in
     size_t n = (size_t)x->dim[0] * (x->rank > 1 ? x->dim[1] : 1);
     long dim[3] = {R, x->dim[0], x->dim[1]};
     const char *axis[3] = {"profile", x->axis[0], x->axis[1]};
-    double *v = j ? (double *)matrix_at(rec, x->path)->v
+    double *v = j ? matrix_at(rec, x->path)->v
                   : stack ? dg_record_matrix(rec, x->path, x->units, x->rank + 1, dim, axis)
                           : dg_record_matrix(rec, x->path, x->units, x->rank, x->dim, x->axis);
     if (!v) return dg_error_set(DG_EFAIL, "out of memory for %s of %d radii", x->path, R);
